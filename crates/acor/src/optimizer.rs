@@ -28,6 +28,7 @@ use crate::weights::{choose_guide, cumulative_probabilities};
 use crate::AcorError;
 
 mod drivers;
+mod initial;
 mod sampling;
 
 use sampling::{guide_sigma, sample_within};

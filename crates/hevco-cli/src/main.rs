@@ -7,6 +7,8 @@
 //! (`| head`): hevco stops quietly, as a program killed by SIGPIPE would.
 
 mod cycles;
+mod design_args;
+use design_args::in_range;
 mod figures;
 mod grid;
 
@@ -14,6 +16,7 @@ use grid::{run_pareto, run_sweep, ParetoArgs, SweepArgs};
 mod inputs;
 mod output;
 mod results;
+mod tune;
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -30,7 +33,7 @@ use hevco::study::{DesignPoint, Study, StudyResult, StudyState};
 use hevco_sim::cost::powertrain_cost;
 use hevco_sim::ems::EmsParams;
 use hevco_sim::sim::SimOptions;
-use hevco_sim::vehicle::{Design, Vehicle};
+use hevco_sim::vehicle::Vehicle;
 
 /// Co-design of parallel hybrid electric vehicles: simulate, optimize, sweep.
 #[derive(Debug, Parser)]
@@ -85,6 +88,13 @@ Examples:
   hevco pareto                                results in results-pareto/
   hevco pareto --points 8 --out front --config study.toml")]
     Pareto(ParetoArgs),
+    /// Tune the controller of one design (the inner loop alone): the control vector, its fuel and
+    /// constraints, and how far it is from dynamic programming on the same design.
+    #[command(after_help = "\
+Examples:
+  hevco tune --ice-kw 60 --batt-kwh 15 --em-kw 70
+  hevco tune --ice-kw 60 --batt-kwh 15 --em-kw 70 --cycle udds --json")]
+    Tune(tune::TuneArgs),
     /// List the built-in drive cycles (`--cycle NAME`): duration, distance, maximum speed, source.
     Cycles,
 }
@@ -262,6 +272,7 @@ fn main() -> ExitCode {
         Command::Optimize(a) => run_optimize(a),
         Command::Sweep(a) => run_sweep(a),
         Command::Pareto(a) => run_pareto(a),
+        Command::Tune(a) => tune::run_tune(a),
         Command::Cycles => cycles::run().map(|()| Outcome::Ok),
     };
     match result {
@@ -295,7 +306,10 @@ fn apply_overrides(
         config.outer.max_evaluations = n;
     }
     if let Some(n) = inner_evaluations {
+        // τ alone: `[inner] max_evaluations`; a vector: candidates per searched parameter.
         config.inner.max_evaluations = n;
+        let searched = config.control.tune.len().saturating_sub(1).max(1);
+        config.control.evaluations_per_parameter = n.div_ceil(searched).max(1);
     }
     config
         .validate()
@@ -311,18 +325,6 @@ fn build_study(common: &CommonArgs, config: &Config) -> Result<Study> {
     Ok(Study::with_cycles(config.clone(), engine, motor, cycles)?)
 }
 
-/// A flag's value (or the default) checked against `[lo, hi]`.
-fn in_range(name: &str, v: Option<f64>, default: f64, lo: f64, hi: f64, unit: &str) -> Result<f64> {
-    let v = v.unwrap_or(default);
-    if !(v.is_finite() && v >= lo && v <= hi) {
-        anyhow::bail!(
-            "--{name}: got {}; allowed: a number from {lo} to {hi} {unit}",
-            hevco_sim::error::fmt_num(v)
-        );
-    }
-    Ok(v)
-}
-
 fn run_simulate(a: SimulateArgs) -> Result<Outcome> {
     let config = a.common.load_config()?;
     let cycle = inputs::simulate_cycle(&a.common.cycle)?;
@@ -332,18 +334,7 @@ fn run_simulate(a: SimulateArgs) -> Result<Outcome> {
         inputs::motor_map(a.common.motor_map.as_deref())?,
         cycle,
     )?;
-    let design = Design {
-        ice_kw: in_range("ice-kw", a.ice_kw, config.design.ice_kw, 1.0, 2000.0, "kW")?,
-        em_kw: in_range("em-kw", a.em_kw, config.design.em_kw, 1.0, 2000.0, "kW")?,
-        batt_kwh: in_range(
-            "batt-kwh",
-            a.batt_kwh,
-            config.design.batt_kwh,
-            0.01,
-            1000.0,
-            "kWh",
-        )?,
-    };
+    let design = design_args::design(a.ice_kw, a.batt_kwh, a.em_kw, &config)?;
     let tau_s = in_range("tau-s", a.tau_s, config.ems.tau_s, 1e-3, 1e5, "s")?;
     let vehicle: Vehicle = study.vehicle(design)?;
     let ems = EmsParams { tau_s, ..config.ems };

@@ -49,6 +49,16 @@ pub struct EmsParams {
     /// `paper` only: the charging power the engine adds while charging, as a C-rate of the pack,
     /// 1/h (default 1: the pack's energy in one hour).
     pub charge_c_rate: f64,
+    /// Minimum engine load when the engine runs in traction, as a fraction of its largest wheel
+    /// power at the present speed (load-point shifting: the surplus charges the battery); 0 = off
+    /// (the paper's rules).
+    pub engine_min_load_fraction: f64,
+    /// Largest engine command in traction, as a fraction of its rated power; the motor supplies the
+    /// rest as long as it can (beyond, the engine takes over up to its limit); 1 = off.
+    pub engine_max_load_fraction: f64,
+    /// Below this vehicle speed the engine is not started for the filtered demand (only when the
+    /// motor cannot meet the demand or the SoC asks for charge), m/s; 0 = off (the paper's rules).
+    pub ev_speed_m_s: f64,
 }
 
 /// Which formulation of the co-design problem a run uses (see the module docs).
@@ -103,6 +113,9 @@ impl Default for EmsParams {
             formulation: Formulation::Paper,
             charge_trigger_soc: 0.75,
             charge_c_rate: 1.0,
+            engine_min_load_fraction: 0.0,
+            engine_max_load_fraction: 1.0,
+            ev_speed_m_s: 0.0,
         }
     }
 }
@@ -154,6 +167,21 @@ impl EmsParams {
             ));
         }
         check_range("ems.charge_c_rate", self.charge_c_rate, 0.0, 10.0, "1/h")?;
+        check_range(
+            "ems.engine_min_load_fraction",
+            self.engine_min_load_fraction,
+            0.0,
+            1.0,
+            "(fraction)",
+        )?;
+        check_range(
+            "ems.engine_max_load_fraction",
+            self.engine_max_load_fraction,
+            0.0,
+            1.0,
+            "(fraction)",
+        )?;
+        check_range("ems.ev_speed_m_s", self.ev_speed_m_s, 0.0, 100.0, "m/s")?;
         Ok(())
     }
 }

@@ -182,6 +182,10 @@ pub struct Design {
 }
 
 impl Design {
+    /// The engine and motor powers a vehicle can be built with, kW (every front-end checks these).
+    pub const POWER_KW_RANGE: (f64, f64) = (1.0, 2000.0);
+    /// The battery energies a vehicle can be built with, kWh.
+    pub const ENERGY_KWH_RANGE: (f64, f64) = (0.01, 1000.0);
     /// The paper's initial ("before") design: 84 kW engine, 97 kW motor, 9 kWh battery (Table 5).
     pub const PAPER_BEFORE: Design = Design {
         ice_kw: 84.0,
@@ -229,9 +233,11 @@ impl Vehicle {
         design: Design,
     ) -> Result<Self, SimError> {
         config.validate()?;
-        check_range("design ice_kw", design.ice_kw, 1.0, 2000.0, "kW")?;
-        check_range("design em_kw", design.em_kw, 1.0, 2000.0, "kW")?;
-        check_range("design batt_kwh", design.batt_kwh, 0.01, 1000.0, "kWh")?;
+        let (p_lo, p_hi) = Design::POWER_KW_RANGE;
+        let (e_lo, e_hi) = Design::ENERGY_KWH_RANGE;
+        check_range("design ice_kw", design.ice_kw, p_lo, p_hi, "kW")?;
+        check_range("design em_kw", design.em_kw, p_lo, p_hi, "kW")?;
+        check_range("design batt_kwh", design.batt_kwh, e_lo, e_hi, "kWh")?;
         let inverter_efficiency = if motor_map.includes_inverter() {
             1.0
         } else {

@@ -27,8 +27,12 @@
 //! fuel = "raw"                   # or "corrected": fuel + net battery energy at the mean η_ice
 //! [outer]                        # ACO_R over the sizes
 //! max_evaluations = 240
-//! [inner]                        # ACO_R over τ for each size
-//! max_evaluations = 40
+//! [inner]                        # ACO_R over the control vector for each size
+//! max_evaluations = 40           # for τ alone; [control] adds per tuned parameter
+//! [control]                      # the control vector (see hevco::control)
+//! tune = ["tau_s", "engine_on_fraction", "engine_min_load_fraction",
+//!         "engine_max_load_fraction", "charge_trigger_soc", "charge_c_rate"]
+//! engine_on_fraction = [0.0, 0.6]
 //! # [body] [transmission] [converters] [battery] [cost] [constraints]: see hevco-sim
 //! ```
 
@@ -81,6 +85,8 @@ pub struct Config {
     /// Inner optimizer (control).
     #[serde(deserialize_with = "inner_section")]
     pub inner: OptimizerConfig,
+    /// The control vector of the inner loop: which rule parameters are tuned, within which bounds.
+    pub control: crate::control::ControlConfig,
     /// Component mass model (off by default, as in the paper).
     pub mass: MassConfig,
     /// Performance requirements (off by default, as in the paper).
@@ -95,6 +101,9 @@ pub struct Config {
     /// Report how far the tuned controller of the optimum is from the DP fuel optimum (one DP run on
     /// the primary cycle, ≈ 0.15 s).
     pub dp_reference: bool,
+    /// Also run the sequential baseline (sizes with the initial control fixed, then the control
+    /// tuned) and report it beside the co-design's optimum (≈ 250 runs + one tuning).
+    pub sequential_baseline: bool,
     /// Safety margins that tighten the constraints of eq. 21–23 in the study's objectives (0 = the
     /// paper's limits); margins in the reports are measured against the paper's limits.
     pub safety_margins: SafetyMargins,
@@ -213,11 +222,13 @@ impl Default for Config {
             objective: ObjectiveConfig::default(),
             outer: OptimizerConfig::outer_default(),
             inner: OptimizerConfig::inner_default(),
+            control: crate::control::ControlConfig::default(),
             mass: MassConfig::default(),
             performance: PerformanceConfig::default(),
             cycles: Vec::new(),
             controller: hevco_sim::control::StrategyConfig::default(),
             dp_reference: true,
+            sequential_baseline: true,
             safety_margins: SafetyMargins::default(),
         }
     }
@@ -472,6 +483,7 @@ impl Config {
         }
         self.outer.validate("outer")?;
         self.inner.validate("inner")?;
+        self.control.validate(&self.ems)?;
         let m = &self.mass;
         for (key, v) in [
             ("mass.ice_kg_per_kw", m.ice_kg_per_kw),

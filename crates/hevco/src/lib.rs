@@ -10,6 +10,7 @@
 
 pub mod binding;
 pub mod config;
+pub mod control;
 pub mod html;
 pub mod objective;
 pub mod optimizer_config;

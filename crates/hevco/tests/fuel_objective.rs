@@ -23,6 +23,7 @@ fn before(config: &Config) -> DesignPoint {
         batt_kwh: config.design.batt_kwh,
         em_kw: config.design.em_kw,
         tau_s: config.ems.tau_s,
+        control: hevco::control::RuleControl::of(&config.ems),
     }
 }
 

@@ -48,6 +48,7 @@ fn every_corner_is_finite_under(formulation: Formulation) {
                             batt_kwh: batt,
                             em_kw: em,
                             tau_s,
+                            control: Default::default(),
                         })
                         .unwrap();
                     assert!(o.objective.is_finite(), "{o:?}");

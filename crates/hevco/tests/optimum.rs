@@ -126,6 +126,7 @@ fn full_coarse_sweep_loses_no_point_to_a_missed_inner_search() {
                     batt_kwh: p.batt_kwh,
                     em_kw: p.em_kw,
                     tau_s,
+                    control: s.initial_control(),
                 })
                 .is_ok_and(|o| o.all_ok)
             })

@@ -21,8 +21,13 @@
 //! 2. Traction (`P_dem > 0`). The engine is wanted when `P_cmd ≥ P_on` (it then stays on until
 //!    `P_cmd < P_on/2`: hysteresis), or at low SoC, or when the motor alone cannot meet the demand.
 //!    `P_on = engine_on_fraction · P_ice,rated`.
+//!    Below `ev_speed_m_s` (mean speed of the step) the command alone does not start it.
 //!    * engine not wanted → **pure electric**: `P_em = P_dem`;
-//!    * engine wanted → `P_ice = clamp(P_cmd, 0, P_ice,max)` (no more than `P_dem` when `SoC ≥ SoC_max`),
+//!    * engine wanted → `P_ice = clamp(min(max(P_cmd, P_floor), P_cap), 0, P_ice,max)` (no more than
+//!      `P_dem` when `SoC ≥ SoC_max`), with the load-point limits `P_floor = engine_min_load_fraction ·
+//!      P_ice,rated` (the surplus over the demand charges the battery: engine traction + charging) and
+//!      `P_cap = engine_max_load_fraction · P_ice,rated` (the motor supplies the rest: hybrid
+//!      traction); the paper's rules have `P_floor = 0`, `P_cap = ∞`, `ev_speed_m_s = 0`;
 //!      `P_em = P_dem − P_ice`, then moved back within `[P_em,min, P_em,max]` by shifting power to or from
 //!      the engine: **hybrid traction** when `P_em > 0`, **engine traction + battery charging** when
 //!      `P_em < 0`, **engine traction** when the motor is idle.
@@ -52,6 +57,10 @@ pub(crate) struct RulePolicy {
     pub(crate) pwr_chg_w: f64,
     /// `paper`: the SoC hysteresis state (charging requested).
     pub(crate) charging: bool,
+    /// The engine's least wheel power when it runs in traction (load-point shifting), W.
+    pub(crate) pwr_floor_w: f64,
+    /// The engine's largest wheel power asked for in traction while the motor can take the rest, W.
+    pub(crate) pwr_cap_w: f64,
 }
 
 impl RulePolicy {
@@ -68,6 +77,12 @@ impl RulePolicy {
             alpha: 0.0,
             pwr_chg_w: ems.charge_c_rate * nrg_pack_j / 3600.0,
             charging: false,
+            pwr_floor_w: ems.engine_min_load_fraction * vehicle.engine.rated_power_w(),
+            pwr_cap_w: if ems.engine_max_load_fraction >= 1.0 {
+                f64::INFINITY
+            } else {
+                ems.engine_max_load_fraction * vehicle.engine.rated_power_w()
+            },
         }
     }
 }
@@ -112,7 +127,9 @@ impl Controller for RulePolicy {
             // Every motor power compared with the motoring limit below is ≤ the demand.
             let pwr_em_max_w = ctx.em_max_w(pwr_dem_w);
             let threshold = if ctx.engine_on { 0.5 * pwr_on_w } else { pwr_on_w };
-            let wanted = pwr_cmd_w >= threshold || low_soc || pwr_dem_w > pwr_em_max_w;
+            let wanted = (pwr_cmd_w >= threshold && ctx.step.speed_mean_mps >= ems.ev_speed_m_s)
+                || low_soc
+                || pwr_dem_w > pwr_em_max_w;
             // The engine's maximum is needed only through `fmin` with it (`clamp_w`), and the gears
             // are filled only as far as that comparison needs.
             if !wanted || !ctx.avail.has_power() {
@@ -121,7 +138,9 @@ impl Controller for RulePolicy {
                     ctx.engine_on = false;
                 }
             } else {
-                pwr_ice_w = ctx.avail.clamp_w(fmax(pwr_cmd_w, 0.0));
+                pwr_ice_w = ctx
+                    .avail
+                    .clamp_w(fmin(fmax(pwr_cmd_w, self.pwr_floor_w), self.pwr_cap_w));
                 if soc >= ems.soc_max {
                     pwr_ice_w = fmin(pwr_ice_w, pwr_dem_w);
                 }

@@ -168,16 +168,42 @@ impl Study {
                 "at least one outer evaluation",
             ));
         };
-        let (_, _, n_inner_rerun, inner_convergence) = self.optimize_control(
+        // The optimum's control is tuned once more, with recording (and with the larger polish
+        // budget when a vector is tuned); it replaces the outer loop's control only when better.
+        let polish = self.config.control.tune.len() > 1;
+        let rerun = self.optimize_control(
             best.design.design(),
             design_seed(
                 self.config.seed,
                 &[best.design.ice_kw, best.design.batt_kwh, best.design.em_kw],
             ),
             true,
+            polish,
         )?;
-        let after = self.outcome(&best.design)?;
+        let (n_inner_rerun, inner_convergence) = (rerun.evaluations, rerun.points);
+        let mut after = self.outcome(&best.design)?;
+        if polish {
+            let polished = self.outcome(&DesignPoint {
+                tau_s: rerun.tau_s,
+                control: rerun.control,
+                ..best.design
+            })?;
+            if polished.all_ok >= after.all_ok && polished.objective <= after.objective {
+                let better_fuel = polished.fuel_l_per_100km < after.fuel_l_per_100km;
+                if better_fuel || polished.objective < after.objective {
+                    after = polished;
+                }
+            }
+        }
         let dp_reference = self.dp_reference(&after);
+        let sequential = if self.config.sequential_baseline
+            && self.config.controller.strategy == Strategy::Rule
+            && !self.config.control.tune.is_empty()
+        {
+            Some(self.sequential()?)
+        } else {
+            None
+        };
         let (binding_constraints, binding_sims) = self.binding(&after);
         let inner: usize = history.iter().map(|e| e.inner_evaluations).sum();
         let cached = history.iter().filter(|e| e.cached).count();
@@ -187,8 +213,14 @@ impl Study {
             inner,
             // Inner simulations + one outcome per outer candidate + the before, the re-run of the
             // optimum's inner search, the after, and the binding probes.
-            simulations: (inner + history.len() - cached + 1 + n_inner_rerun + 1 + binding_sims)
-                * self.cycles.len(),
+            simulations: (inner + history.len() - cached
+                + 1
+                + n_inner_rerun
+                + 1
+                + polish as usize
+                + binding_sims)
+                * self.cycles.len()
+                + sequential.as_ref().map_or(0, |s| s.simulations),
         };
         let pct = |b: f64, a: f64| if b != 0.0 { (b - a) / b * 100.0 } else { 0.0 };
         Ok(StudyResult {
@@ -214,6 +246,7 @@ impl Study {
             after,
             binding_constraints,
             dp_reference,
+            sequential,
             termination,
             performance_requirements: self.config.performance,
             mass_model: self.config.mass.enabled,

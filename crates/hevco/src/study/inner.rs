@@ -1,4 +1,5 @@
-//! The inner loop: ACO_R over log₁₀ τ for minimum fuel (+ penalties) of one design.
+//! The inner loop: ACO_R over the control vector (log₁₀ τ and the tuned rule parameters of
+//! `[control]`, see [`crate::control`]) for minimum fuel (+ penalties) of one design.
 //!
 //! **Rescue of a narrow feasible interval.** Under the paper's formulation charge sustaining (eq. 21,
 //! |ΔSoC| < 0.3 %) holds only in a narrow τ interval for many designs (e.g. 5.3–8.2 s for
@@ -10,13 +11,17 @@
 //! most), and keeps the best objective of all runs.
 
 use super::*;
+use crate::control::ControlParam;
 
-/// What one τ gave: log₁₀ τ, inner objective, signed ΔSoC on the primary cycle, all constraints
-/// met, every constraint but charge sustaining met.
+/// What one control gave: log₁₀ τ, the other parameters, inner objective, signed ΔSoC on the
+/// primary cycle, all constraints met, every constraint but charge sustaining met.
 #[derive(Debug, Clone, Copy)]
 struct Tried {
     log_tau: f64,
+    control: RuleControl,
     objective: f64,
+    /// The search objective ([`Study::search_objective`]; the inner objective for τ alone).
+    search: f64,
     dsoc: f64,
     ok: bool,
     others_ok: bool,
@@ -28,47 +33,144 @@ pub const INNER_SCAN_POINTS: usize = 12;
 /// Largest number of runs spent bisecting ΔSoC sign changes after the scan.
 pub const INNER_BRACKET_EVALUATIONS: usize = 12;
 
+/// The parameter that brings the best shape of a vector search to charge sustaining: more engine
+/// load charges the battery more.
+const KNOB: ControlParam = ControlParam::EngineMinLoadFraction;
+
+/// The knob's first step from its guess (then secant steps on ΔSoC).
+const KNOB_FIRST_STEP: f64 = 0.03;
+
+/// Largest number of runs per candidate spent on the knob.
+pub const KNOB_EVALUATIONS: usize = 4;
+
 /// Halvings of one bracket before the next is tried.
 const HALVINGS_PER_BRACKET: usize = 6;
 
+/// What the inner loop found for one design.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TunedControl {
+    /// The best τ, s.
+    pub tau_s: f64,
+    /// The best values of the other rule parameters (the `[ems]` values of those not tuned).
+    pub control: RuleControl,
+    /// Its inner objective (fuel + penalties), L/100 km.
+    pub objective: f64,
+    /// Controls tried.
+    pub evaluations: usize,
+    /// Every control tried, in order (when asked for).
+    pub points: Vec<InnerPoint>,
+}
+
 impl Study {
-    /// The inner loop: searches τ for minimum fuel (+ penalties) for `design`. Returns the best τ, its
-    /// inner objective, the number of τ tried, and the points tried when `record` is set.
+    /// The control of a design point under the study's rules: `[ems]` with the point's τ and rule
+    /// parameters.
+    pub fn ems_of(&self, tau_s: f64, control: &RuleControl) -> EmsParams {
+        control.applied(&self.ems(tau_s))
+    }
+
+    /// The rule parameters a point carries before any tuning: the `[ems]` values.
+    pub fn initial_control(&self) -> RuleControl {
+        RuleControl::of(&self.config.ems)
+    }
+
+    /// The search space of the inner loop: the tuned rule parameters after log₁₀ τ, with bounds.
+    fn control_space(&self) -> Vec<(ControlParam, f64, f64)> {
+        let [lo, hi] = self.config.bounds.tau_s;
+        let mut space = vec![(ControlParam::TauS, lo.log10(), hi.log10())];
+        for p in self.config.control.tuned_rules() {
+            let [lo, hi] = self.config.control.bounds(p).unwrap_or([0.0, 0.0]);
+            space.push((p, lo, hi));
+        }
+        space
+    }
+
+    /// The ACO_R settings of the inner loop for `dim` searched parameters: `[inner]` for τ alone,
+    /// else `[control]`'s per-parameter sizes (the `polish_*` ones when `polish`).
+    fn inner_params(&self, dim: usize, polish: bool) -> acor::Params {
+        let mut params = self.config.inner.to_params();
+        if self.config.control.tune.len() > 1 {
+            let c = &self.config.control;
+            let (k, m) = if polish {
+                (c.polish_archive_per_parameter, c.polish_evaluations_per_parameter)
+            } else {
+                (c.archive_per_parameter, c.evaluations_per_parameter)
+            };
+            params.archive_size = (k * dim).max(2);
+            params.max_evaluations = (m * dim).max(params.archive_size + params.n_ants);
+        }
+        params
+    }
+
+    /// The inner loop: searches the control vector for minimum fuel (+ penalties) for `design`.
+    /// `polish` uses the larger `[control] polish_*` budget (the optimum, `hevco tune`).
     pub fn optimize_control(
         &self,
         design: Design,
         seed: u64,
         record: bool,
-    ) -> Result<(f64, f64, usize, Vec<InnerPoint>), SimError> {
+        polish: bool,
+    ) -> Result<TunedControl, SimError> {
         let vehicle = self.vehicle(design)?;
         let demands = self.demands(&vehicle);
-        if self.config.controller.strategy != Strategy::Rule {
-            // ECMS tunes itself (its equivalence factor, per run) and DP is optimal: no τ to search.
+        let initial = self.initial_control();
+        if self.config.controller.strategy != Strategy::Rule || self.config.control.tune.is_empty() {
+            // ECMS tunes itself (its equivalence factor, per run) and DP is optimal: no τ to search;
+            // an empty `tune` fixes the rules at `[ems]` (the sequential baseline's first stage).
             let tau_s = self.config.ems.tau_s;
-            let objective = match self.run_mix(&vehicle, &demands, tau_s) {
+            let objective = match self.run_mix(&vehicle, &demands, &self.ems(tau_s)) {
                 Ok(mix) => self.inner_objective(&mix),
                 Err(_) => UNBUILDABLE_OBJECTIVE,
             };
-            return Ok((tau_s, objective, 1, Vec::new()));
+            return Ok(TunedControl {
+                tau_s,
+                control: initial,
+                objective,
+                evaluations: 1,
+                points: Vec::new(),
+            });
         }
-        let [lo, hi] = self.config.bounds.tau_s;
-        let (lo_log, hi_log) = (lo.log10(), hi.log10());
-        let params = self.config.inner.to_params();
+        let knob = self.config.control.tune.len() > 1 && self.config.control.tune.contains(&KNOB);
+        let space: Vec<_> = self
+            .control_space()
+            .into_iter()
+            .filter(|(p, _, _)| !(knob && *p == KNOB))
+            .collect();
+        let (lo_log, hi_log) = (space[0].1, space[0].2);
+        let params = self.inner_params(space.len(), polish);
+        let vector = self.config.control.tune.len() > 1;
+        let control_at = |x: &[f64]| -> RuleControl {
+            let mut ems = initial.applied(&self.config.ems);
+            for (&(p, _, _), &v) in space.iter().zip(x).skip(1) {
+                p.set(&mut ems, v);
+            }
+            RuleControl::of(&ems)
+        };
         let mut points = Vec::new();
         let mut best_so_far = f64::INFINITY;
         let mut tried: Vec<Tried> = Vec::new();
-        let mut try_tau = |log_tau: f64, points: &mut Vec<InnerPoint>, tried: &mut Vec<Tried>| -> Tried {
+        let mut try_control = |log_tau: f64,
+                               control: RuleControl,
+                               points: &mut Vec<InnerPoint>,
+                               tried: &mut Vec<Tried>|
+         -> Tried {
             let tau_s = 10f64.powf(log_tau);
-            let (t, fuel) = match self.run_mix(&vehicle, &demands, tau_s) {
+            let (t, fuel) = match self.run_mix(&vehicle, &demands, &self.ems_of(tau_s, &control)) {
                 Ok(mix) => {
                     let s0 = &mix.summaries[0];
                     let others_ok = mix.summaries.iter().all(|s| {
                         let c = &s.constraints;
                         c.soc_window.ok && c.c_rate.ok && c.power_demand_met.ok
                     });
+                    let objective = self.inner_objective(&mix);
                     let t = Tried {
                         log_tau,
-                        objective: self.inner_objective(&mix),
+                        control,
+                        objective,
+                        search: if vector {
+                            self.search_objective(&mix)
+                        } else {
+                            objective
+                        },
                         dsoc: s0.soc_final - s0.soc_initial,
                         ok: mix.summaries.iter().all(|s| s.constraints.all_ok()),
                         others_ok,
@@ -78,7 +180,9 @@ impl Study {
                 Err(_) => (
                     Tried {
                         log_tau,
+                        control,
                         objective: UNBUILDABLE_OBJECTIVE,
+                        search: UNBUILDABLE_OBJECTIVE,
                         dsoc: f64::NAN,
                         ok: false,
                         others_ok: false,
@@ -91,6 +195,7 @@ impl Study {
                 points.push(InnerPoint {
                     evaluation: tried.len(),
                     tau_s,
+                    control,
                     fuel_l_per_100km: fuel,
                     objective: t.objective,
                     best_objective: best_so_far,
@@ -99,39 +204,136 @@ impl Study {
             tried.push(t);
             t
         };
-        let mut opt = acor::Acor::new(&[(lo_log, hi_log)], &params, seed)
-            .map_err(|e| SimError::invalid("inner optimizer", e, "valid ACO_R settings"))?;
+        let bounds: Vec<(f64, f64)> = space.iter().map(|&(_, lo, hi)| (lo, hi)).collect();
+        let invalid = |e| SimError::invalid("inner optimizer", e, "valid ACO_R settings");
+        // τ alone: the paper's search, bit for bit as before the control vector existed. A vector
+        // starts from the `[ems]` values (one solution of the initial archive).
+        let mut opt = if space.len() == 1 {
+            acor::Acor::new(&bounds, &params, seed).map_err(invalid)?
+        } else {
+            let start_of = |ems: &EmsParams| -> Vec<f64> {
+                space
+                    .iter()
+                    .map(|&(p, _, _)| match p {
+                        ControlParam::TauS => ems.tau_s.log10(),
+                        _ => p.get(ems),
+                    })
+                    .collect()
+            };
+            let mut starts = vec![start_of(&self.config.ems)];
+            starts.extend(
+                self.config
+                    .control
+                    .starts
+                    .iter()
+                    .map(|s| start_of(&s.applied(&self.config.ems))),
+            );
+            acor::Acor::with_starts(&bounds, &params, seed, &starts).map_err(invalid)?
+        };
+        let [k_lo, k_hi] = self.config.control.bounds(KNOB).unwrap_or([0.0, 0.0]);
+        let mut knob_guess = self
+            .config
+            .control
+            .starts
+            .first()
+            .map_or(KNOB.get(&self.config.ems), |s| {
+                KNOB.get(&s.applied(&self.config.ems))
+            });
+        let mut knob_best = f64::INFINITY;
         while opt.termination().is_none() {
             let ants = opt.ask();
             let costs: Vec<f64> = ants
                 .iter()
-                .map(|ant| try_tau(ant[0], &mut points, &mut tried).objective)
+                .map(|ant| {
+                    let c = control_at(ant);
+                    if !knob {
+                        return try_control(ant[0], c, &mut points, &mut tried).search;
+                    }
+                    // Charge balance by the knob: secant steps on ΔSoC from the best knob so far.
+                    let mut ems = c.applied(&self.config.ems);
+                    let mut run = |k: f64, points: &mut Vec<InnerPoint>, tried: &mut Vec<Tried>| {
+                        KNOB.set(&mut ems, k);
+                        try_control(ant[0], RuleControl::of(&ems), points, tried)
+                    };
+                    let mut k0 = knob_guess.clamp(k_lo, k_hi);
+                    let mut t0 = run(k0, &mut points, &mut tried);
+                    let mut best = (t0.objective, k0, t0.ok);
+                    let first = if t0.dsoc < 0.0 {
+                        KNOB_FIRST_STEP
+                    } else {
+                        -KNOB_FIRST_STEP
+                    };
+                    let mut k1 = (k0 + first).clamp(k_lo, k_hi);
+                    for _ in 1..KNOB_EVALUATIONS {
+                        if t0.ok || !t0.dsoc.is_finite() || k1 == k0 {
+                            break;
+                        }
+                        let t1 = run(k1, &mut points, &mut tried);
+                        if t1.objective < best.0 {
+                            best = (t1.objective, k1, t1.ok);
+                        }
+                        let slope = (t1.dsoc - t0.dsoc) / (k1 - k0);
+                        let next = if slope > 0.0 && slope.is_finite() {
+                            k1 - t1.dsoc / slope
+                        } else {
+                            k1 + 2.0 * (k1 - k0)
+                        };
+                        (k0, t0) = (k1, t1);
+                        k1 = next.clamp(k_lo, k_hi);
+                    }
+                    if best.2 && best.0 < knob_best {
+                        (knob_best, knob_guess) = (best.0, best.1);
+                    }
+                    best.0
+                })
                 .collect();
             opt.tell(&costs)
                 .map_err(|e| SimError::invalid("inner optimizer", e, "one cost per ant"))?;
         }
-        let (mut x, mut f) = opt
-            .best()
-            .map(|(x, f)| (x[0], f))
-            .unwrap_or((lo_log, UNBUILDABLE_OBJECTIVE));
-        let keep = |t: Tried, x: &mut f64, f: &mut f64| {
+        let (mut x, mut c, mut f) = if vector {
+            // The best by the inner objective of everything tried.
+            let best = tried.iter().min_by(|a, b| a.objective.total_cmp(&b.objective));
+            best.map(|t| (t.log_tau, t.control, t.objective)).unwrap_or((
+                lo_log,
+                initial,
+                UNBUILDABLE_OBJECTIVE,
+            ))
+        } else {
+            opt.best().map(|(x, f)| (x[0], control_at(x), f)).unwrap_or((
+                lo_log,
+                initial,
+                UNBUILDABLE_OBJECTIVE,
+            ))
+        };
+        let keep = |t: Tried, x: &mut f64, c: &mut RuleControl, f: &mut f64| {
             if t.objective < *f {
-                (*x, *f) = (t.log_tau, t.objective);
+                (*x, *c, *f) = (t.log_tau, t.control, t.objective);
             }
             t.ok
         };
         if !tried.iter().any(|t| t.ok) {
+            // Along τ, the other parameters at the best found.
+            let rules = c;
             let mut found = false;
             for i in 0..INNER_SCAN_POINTS {
                 // Both bounds included: for some designs only the shortest τ sustains charge.
                 let log_tau = lo_log + (hi_log - lo_log) * i as f64 / (INNER_SCAN_POINTS - 1) as f64;
-                if keep(try_tau(log_tau, &mut points, &mut tried), &mut x, &mut f) {
+                if keep(
+                    try_control(log_tau, rules, &mut points, &mut tried),
+                    &mut x,
+                    &mut c,
+                    &mut f,
+                ) {
                     found = true;
                     break;
                 }
             }
             if !found {
-                let mut sorted: Vec<Tried> = tried.iter().copied().filter(|t| t.others_ok).collect();
+                let mut sorted: Vec<Tried> = tried
+                    .iter()
+                    .copied()
+                    .filter(|t| t.others_ok && t.control == rules)
+                    .collect();
                 sorted.sort_by(|a, b| a.log_tau.total_cmp(&b.log_tau));
                 let mut brackets: Vec<(Tried, Tried)> = sorted
                     .windows(2)
@@ -148,8 +350,8 @@ impl Study {
                             break 'brackets;
                         }
                         budget -= 1;
-                        let t = try_tau(0.5 * (a.log_tau + b.log_tau), &mut points, &mut tried);
-                        if keep(t, &mut x, &mut f) {
+                        let t = try_control(0.5 * (a.log_tau + b.log_tau), rules, &mut points, &mut tried);
+                        if keep(t, &mut x, &mut c, &mut f) {
                             break 'brackets;
                         }
                         if !t.others_ok || !t.dsoc.is_finite() {
@@ -164,6 +366,12 @@ impl Study {
                 }
             }
         }
-        Ok((10f64.powf(x), f, tried.len(), points))
+        Ok(TunedControl {
+            tau_s: 10f64.powf(x),
+            control: c,
+            objective: f,
+            evaluations: tried.len(),
+            points,
+        })
     }
 }

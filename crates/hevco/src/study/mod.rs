@@ -38,6 +38,7 @@ use hevco_sim::vehicle::{Design, Vehicle, VehicleConfig, WheelDemand};
 
 use crate::binding::{self, constraint_margins, Binding, BindingKind, Margin};
 use crate::config::{Config, ObjectiveKind};
+use crate::control::RuleControl;
 
 /// A size within this fraction of its range from a bound sits on the bound.
 pub const BOUND_TOLERANCE: f64 = 0.005;
@@ -70,10 +71,14 @@ mod inner;
 mod objective;
 mod probe;
 mod seeds;
+mod sequential;
+mod tune;
 mod types;
 
-pub use inner::{INNER_BRACKET_EVALUATIONS, INNER_SCAN_POINTS};
+pub use inner::{TunedControl, INNER_BRACKET_EVALUATIONS, INNER_SCAN_POINTS, KNOB_EVALUATIONS};
 pub use seeds::{derive_seed, design_key, design_seed, mark_cached};
+pub use sequential::Sequential;
+pub use tune::TuneResult;
 use types::StudyCycle;
 pub use types::*;
 
@@ -235,23 +240,23 @@ impl Study {
     ) -> Result<(Vehicle, SimResult), SimError> {
         let vehicle = self.vehicle(point.design())?;
         let demand = &self.demands(&vehicle)[0];
-        let result = self.run_one(&vehicle, demand, point.tau_s, record_trace)?;
+        let ems = self.ems_of(point.tau_s, &point.control);
+        let result = self.run_one(&vehicle, demand, &ems, record_trace)?;
         Ok((vehicle, result))
     }
 
-    /// One run under the study's controller (`tau_s` is used by the rules only).
+    /// One run under the study's controller (the rule parameters of `ems` are used by the rules only).
     fn run_one(
         &self,
         vehicle: &Vehicle,
         demand: &WheelDemand,
-        tau_s: f64,
+        ems: &EmsParams,
         record_trace: bool,
     ) -> Result<SimResult, SimError> {
-        let ems = self.ems(tau_s);
         let options = self.options(record_trace);
         match self.config.controller.strategy {
-            Strategy::Rule => simulate_demand(vehicle, &ems, demand, &options),
-            _ => Ok(run_controller(vehicle, &self.config.controller, &ems, demand, &options)?.result),
+            Strategy::Rule => simulate_demand(vehicle, ems, demand, &options),
+            _ => Ok(run_controller(vehicle, &self.config.controller, ems, demand, &options)?.result),
         }
     }
 
@@ -259,12 +264,12 @@ impl Study {
         &self,
         vehicle: &Vehicle,
         demands: &[std::borrow::Cow<'_, WheelDemand>],
-        tau_s: f64,
+        ems: &EmsParams,
     ) -> Result<MixRun, SimError> {
         let mut summaries = Vec::with_capacity(demands.len());
         let (mut fuel, mut fuel_corrected) = (0.0, 0.0);
         for (c, demand) in self.cycles.iter().zip(demands) {
-            let r = self.run_one(vehicle, demand, tau_s, false)?;
+            let r = self.run_one(vehicle, demand, ems, false)?;
             fuel += c.weight * r.summary.fuel_l_per_100km;
             fuel_corrected += c.weight * r.summary.fuel_l_per_100km_corrected;
             summaries.push(r.summary);
@@ -280,7 +285,7 @@ impl Study {
     pub fn simulate_mix(&self, point: &DesignPoint) -> Result<(Vehicle, MixRun), SimError> {
         let vehicle = self.vehicle(point.design())?;
         let demands = self.demands(&vehicle);
-        let mix = self.run_mix(&vehicle, &demands, point.tau_s)?;
+        let mix = self.run_mix(&vehicle, &demands, &self.ems_of(point.tau_s, &point.control))?;
         Ok((vehicle, mix))
     }
 
@@ -343,6 +348,7 @@ impl Study {
                 batt_kwh: x[1],
                 em_kw: x[2],
                 tau_s: self.config.bounds.tau_s[0],
+                control: self.initial_control(),
             },
             fuel_l_per_100km: UNBUILDABLE_OBJECTIVE,
             fuel_l_per_100km_corrected: UNBUILDABLE_OBJECTIVE,
@@ -352,14 +358,16 @@ impl Study {
             inner_evaluations,
             cached: false,
         };
-        let Ok((tau_s, _, n_inner, _)) = self.optimize_control(design, seed, false) else {
+        let Ok(tuned) = self.optimize_control(design, seed, false, false) else {
             return unbuildable(0);
         };
+        let n_inner = tuned.evaluations;
         let point = DesignPoint {
             ice_kw: x[0],
             batt_kwh: x[1],
             em_kw: x[2],
-            tau_s,
+            tau_s: tuned.tau_s,
+            control: tuned.control,
         };
         match self.outcome(&point) {
             Ok(o) => Evaluation {
@@ -434,6 +442,7 @@ impl Study {
             batt_kwh: d.batt_kwh,
             em_kw: d.em_kw,
             tau_s: self.config.ems.tau_s,
+            control: self.initial_control(),
         })
     }
 }

@@ -109,6 +109,28 @@ impl Study {
         finite_or_max(mix.fuel_on(o.fuel) + penalty)
     }
 
+    /// The objective the inner search follows when it tunes more than τ ([`crate::control`]): the
+    /// charge-corrected fuel plus the penalties of eq. 22–23 and the driving power, and of charge
+    /// sustaining only beyond [`SEARCH_CHARGE_BAND`] × ε₀ (the correction makes runs that end at
+    /// another SoC comparable; the last step of the search brings ΔSoC within ε₀). L/100 km.
+    pub fn search_objective(&self, mix: &MixRun) -> f64 {
+        let o = &self.config.objective;
+        let eps = self.config.constraints.charge_sustaining_eps.max(1e-9);
+        let penalty: f64 = mix
+            .summaries
+            .iter()
+            .flat_map(|s| {
+                let mut v = self.violations(s);
+                let dsoc = (s.soc_final - s.soc_initial).abs();
+                v[0] = (dsoc > SEARCH_CHARGE_BAND * eps).then(|| (dsoc - SEARCH_CHARGE_BAND * eps) / eps);
+                v
+            })
+            .flatten()
+            .map(|v| o.inner_penalty_base_l_per_100km + o.inner_penalty_slope_l_per_100km * v)
+            .sum();
+        finite_or_max(mix.fuel_l_per_100km_corrected + penalty)
+    }
+
     /// Outer objective J: cost [+ lifetime fuel cost | fuel] + penalties of every cycle, of the
     /// performance requirements and of the fuel cap.
     pub fn outer_objective(&self, cost_eur: f64, mix: &MixRun, perf: &Performance) -> f64 {
@@ -140,3 +162,7 @@ impl Study {
         finite_or_max(value)
     }
 }
+
+/// The band of |ΔSoC|, in units of ε₀, within which [`Study::search_objective`] does not penalise
+/// charge sustaining.
+pub const SEARCH_CHARGE_BAND: f64 = 10.0;

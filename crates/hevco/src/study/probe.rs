@@ -18,7 +18,7 @@ impl Study {
         let run = run_controller(
             &vehicle,
             &strategy,
-            &self.ems(outcome.design.tau_s),
+            &self.ems_of(outcome.design.tau_s, &outcome.design.control),
             demand,
             &self.options(false),
         )

@@ -14,6 +14,9 @@ pub struct DesignPoint {
     pub em_kw: f64,
     /// Low-pass-filter τ, s.
     pub tau_s: f64,
+    /// The other rule parameters of the run (tuned or from `[ems]`); the paper's rules when absent.
+    #[serde(default)]
+    pub control: RuleControl,
 }
 
 impl DesignPoint {
@@ -135,6 +138,9 @@ pub struct InnerPoint {
     pub evaluation: usize,
     /// τ tried, s.
     pub tau_s: f64,
+    /// The other rule parameters tried.
+    #[serde(default)]
+    pub control: RuleControl,
     /// Fuel, L/100 km.
     pub fuel_l_per_100km: f64,
     /// Inner objective (fuel + penalties).
@@ -211,6 +217,10 @@ pub struct StudyResult {
     pub termination: String,
     /// The optimum's controller against the DP fuel optimum (when `dp_reference` is on).
     pub dp_reference: Option<DpReference>,
+    /// The sequential baseline: sizes with the initial control fixed, then the control tuned (when
+    /// `sequential_baseline` is on and the rules' control is tuned).
+    #[serde(default)]
+    pub sequential: Option<super::Sequential>,
     /// The performance requirements of the study (used as constraints when enabled).
     pub performance_requirements: crate::config::PerformanceConfig,
     /// True when the component mass model was on.

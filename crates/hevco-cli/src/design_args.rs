@@ -1,0 +1,43 @@
+//! Numbers from the command line checked against what the library allows: the sizes of a design
+//! ([`design`], ranges from [`Design`]) and any flag with a range ([`in_range`]).
+
+use anyhow::Result;
+
+use hevco::config::Config;
+use hevco_sim::vehicle::Design;
+
+/// A flag's value (or the default) checked against `[lo, hi]`.
+pub(crate) fn in_range(
+    name: &str,
+    v: Option<f64>,
+    default: f64,
+    lo: f64,
+    hi: f64,
+    unit: &str,
+) -> Result<f64> {
+    let v = v.unwrap_or(default);
+    if !(v.is_finite() && v >= lo && v <= hi) {
+        anyhow::bail!(
+            "--{name}: got {}; allowed: a number from {lo} to {hi} {unit}",
+            hevco_sim::error::fmt_num(v)
+        );
+    }
+    Ok(v)
+}
+
+/// The design of `--ice-kw`, `--batt-kwh`, `--em-kw` (each defaulting to the config's `[design]`).
+pub(crate) fn design(
+    ice_kw: Option<f64>,
+    batt_kwh: Option<f64>,
+    em_kw: Option<f64>,
+    config: &Config,
+) -> Result<Design> {
+    let d = &config.design;
+    let (p_lo, p_hi) = Design::POWER_KW_RANGE;
+    let (e_lo, e_hi) = Design::ENERGY_KWH_RANGE;
+    Ok(Design {
+        ice_kw: in_range("ice-kw", ice_kw, d.ice_kw, p_lo, p_hi, "kW")?,
+        em_kw: in_range("em-kw", em_kw, d.em_kw, p_lo, p_hi, "kW")?,
+        batt_kwh: in_range("batt-kwh", batt_kwh, d.batt_kwh, e_lo, e_hi, "kWh")?,
+    })
+}

@@ -1,0 +1,79 @@
+//! `hevco tune`: the inner loop alone for one design — the tuned control vector, its fuel and
+//! constraints, and the DP reference of the same design ([`hevco::study::Study::tune`]).
+
+use anyhow::Result;
+use clap::Args;
+
+use crate::{build_study, output, CommonArgs, Outcome};
+
+#[derive(Debug, Args)]
+pub(crate) struct TuneArgs {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Engine power, kW (default: the config's design, 84).
+    #[arg(long, allow_negative_numbers = true)]
+    ice_kw: Option<f64>,
+    /// Battery energy, kWh (default: the config's design, 9).
+    #[arg(long, allow_negative_numbers = true)]
+    batt_kwh: Option<f64>,
+    /// Motor power, kW (default: the config's design, 97).
+    #[arg(long, allow_negative_numbers = true)]
+    em_kw: Option<f64>,
+    /// Seed of the search (default: the config's).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Print the result as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub(crate) fn run_tune(a: TuneArgs) -> Result<Outcome> {
+    let mut config = a.common.load_config()?;
+    if let Some(seed) = a.seed {
+        config.seed = seed;
+    }
+    config.validate()?;
+    let design = crate::design_args::design(a.ice_kw, a.batt_kwh, a.em_kw, &config)?;
+    let study = build_study(&a.common, &config)?;
+    let r = study.tune(design)?;
+    if a.json {
+        let mut v = serde_json::to_value(&r)?;
+        if let Some(obj) = v.as_object_mut() {
+            obj.insert("cycle".into(), study.cycle().name.clone().into());
+            obj.insert("formulation".into(), config.ems.formulation.name().into());
+        }
+        output::print(&format!("{}\n", serde_json::to_string_pretty(&v)?))?;
+    } else {
+        let mut text = format!(
+            "tuned control of {:.1} kW / {:.2} kWh / {:.1} kW on {} ({} formulation, {} runs)\n",
+            design.ice_kw,
+            design.batt_kwh,
+            design.em_kw,
+            study.cycle().name,
+            config.ems.formulation.name(),
+            r.evaluations
+        );
+        for (name, value) in &r.control {
+            text += &format!("  {name:<26} {value:.4}\n");
+        }
+        text += &format!(
+            "fuel {:.3} L/100 km (charge-corrected {:.3}), all constraints met: {}\n",
+            r.fuel_l_per_100km, r.fuel_l_per_100km_corrected, r.all_ok
+        );
+        for m in &r.margins {
+            text += &format!("  {:<18} margin {:+.4} {}\n", m.id, m.margin, m.unit);
+        }
+        if let Some(dp) = &r.dp_reference {
+            text += &format!(
+                "DP on the same design: {:.3} L/100 km; the tuned rules burn {:.1} % more\n",
+                dp.fuel_l_per_100km_dp, dp.gap_pct
+            );
+        }
+        output::print(&text)?;
+    }
+    Ok(if r.all_ok {
+        Outcome::Ok
+    } else {
+        Outcome::NoFeasible
+    })
+}
