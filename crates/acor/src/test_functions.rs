@@ -9,8 +9,19 @@
 //! | Branin | 2 | [−5, 10] × [0, 15] | 0.397 887 357 729 738 |
 //! | Goldstein–Price | 2 | [−2, 2]² | 3 |
 //!
+//! and functions whose optimum lies on the boundary of the box, for the choice of the bounds
+//! handling:
+//!
+//! | function | D | range | optimum | f* |
+//! |---|---|---|---|---|
+//! | sphere at a corner | any | [−3, 7]^D | (7, …, 7), a corner | 0 |
+//! | sphere beyond the box | any | [−3, 7]^D | (7, …, 7), minimiser outside | 9 D |
+//! | linear | any | [−3, 7]^D | (−3, …, −3), a corner | −3 D |
+//! | optimum on a face | any | [−3, 7]^D | (−3, 0, …, 0) | −3 |
+//! | Rosenbrock | any | [−5, 1]^D | (1, …, 1), a corner | 0 |
+//!
 //! The success criterion of Socha & Dorigo is |f − f*| < ε₁ |f*| + ε₂ with ε₁ = ε₂ = 10⁻⁴
-//! ([`success_threshold`]).
+//! ([`success_threshold`]); [`trials`] runs a function over several seeds with it.
 
 use std::f64::consts::PI;
 
@@ -80,6 +91,88 @@ pub fn goldstein_price(x: &[f64]) -> f64 {
 /// ```
 pub fn success_threshold(f_opt: f64) -> f64 {
     f_opt + 1e-4 * f_opt.abs() + 1e-4
+}
+
+/// f(x) = Σ (x_i − 7)²: on [−3, 7]^D its minimiser (7, …, 7) is the upper corner of the box; f* = 0.
+pub fn sphere_at_corner(x: &[f64]) -> f64 {
+    x.iter().map(|v| (v - 7.0) * (v - 7.0)).sum()
+}
+
+/// f(x) = Σ (x_i − 10)²: on [−3, 7]^D the unconstrained minimiser lies outside the box and the
+/// optimum within it is the corner (7, …, 7); f* = 9 D.
+pub fn sphere_beyond(x: &[f64]) -> f64 {
+    x.iter().map(|v| (v - 10.0) * (v - 10.0)).sum()
+}
+
+/// f(x) = Σ x_i: on [−3, 7]^D the optimum is the lower corner (−3, …, −3); f* = −3 D.
+pub fn linear(x: &[f64]) -> f64 {
+    x.iter().sum()
+}
+
+/// f(x) = x_1 + Σ_{i≥2} x_i²: on [−3, 7]^D the optimum (−3, 0, …, 0) lies on a face of the box
+/// (one variable on its bound, the others inside); f* = −3.
+pub fn on_face(x: &[f64]) -> f64 {
+    x.first().copied().unwrap_or(0.0) + x.iter().skip(1).map(|v| v * v).sum::<f64>()
+}
+
+/// What a test function gives over several seeds (see [`trials`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trials {
+    /// Runs that met the success criterion.
+    pub successes: usize,
+    /// Runs made (one per seed).
+    pub runs: usize,
+    /// Median evaluations of the successful runs (the initial archive included); NaN if none.
+    pub median_evaluations: f64,
+    /// Largest f − f* at the end of a run.
+    pub worst_gap: f64,
+}
+
+/// Runs `f` over `bounds` once per seed of `seeds` with `params`, stopping at success
+/// (`target_cost` = [`success_threshold`]`(f_opt)`), and summarises the runs.
+///
+/// ```
+/// use acor::test_functions::{sphere, trials};
+/// let params = acor::Params { max_evaluations: 5_000, ..acor::Params::default() };
+/// let t = trials(sphere, &[(-3.0, 7.0); 2], 0.0, &params, 0..3);
+/// assert_eq!((t.successes, t.runs), (3, 3));
+/// assert!(t.median_evaluations < 5_000.0);
+/// ```
+pub fn trials(
+    f: fn(&[f64]) -> f64,
+    bounds: &[(f64, f64)],
+    f_opt: f64,
+    params: &crate::Params,
+    seeds: std::ops::Range<u64>,
+) -> Trials {
+    let params = crate::Params {
+        target_cost: Some(success_threshold(f_opt)),
+        ..params.clone()
+    };
+    let mut evaluations = Vec::new();
+    let mut worst_gap = f64::NEG_INFINITY;
+    let mut runs = 0;
+    for seed in seeds {
+        let sol = crate::minimize(f, bounds, &params, seed);
+        runs += 1;
+        worst_gap = worst_gap.max(sol.f - f_opt);
+        if (sol.f - f_opt).abs() < 1e-4 * f_opt.abs() + 1e-4 {
+            evaluations.push(sol.evaluations);
+        }
+    }
+    evaluations.sort_unstable();
+    let n = evaluations.len();
+    let median_evaluations = match n {
+        0 => f64::NAN,
+        _ if n % 2 == 1 => evaluations[n / 2] as f64,
+        _ => (evaluations[n / 2 - 1] + evaluations[n / 2]) as f64 / 2.0,
+    };
+    Trials {
+        successes: n,
+        runs,
+        median_evaluations,
+        worst_gap,
+    }
 }
 
 #[cfg(test)]
