@@ -79,6 +79,7 @@
 
 mod archive;
 mod error;
+mod executor;
 mod float_serde;
 mod optimizer;
 mod params;
@@ -93,6 +94,9 @@ use std::ops::ControlFlow;
 
 pub use archive::{compare_costs, Archive};
 pub use error::AcorError;
+pub use executor::{
+    AskTell, BoxError, Checkpoint, Executor, ExecutorError, JsonCheckpoint, JsonLinesLog, Observer,
+};
 pub use optimizer::{Acor, AcorRng};
 pub use params::{validate_bounds, BoundsHandling, Params};
 pub use record::{IterationRecord, Solution, Termination};

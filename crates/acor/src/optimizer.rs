@@ -273,6 +273,11 @@ impl Acor {
         Some(sigma)
     }
 
+    /// The outstanding batch (empty when none is).
+    pub(crate) fn pending(&self) -> &[Vec<f64>] {
+        &self.state.pending
+    }
+
     /// Whether a batch from [`ask`](Acor::ask) is waiting for [`tell`](Acor::tell).
     pub fn is_waiting_for_costs(&self) -> bool {
         self.state.asked

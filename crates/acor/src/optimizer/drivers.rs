@@ -1,7 +1,7 @@
 //! The drivers of [`Acor`]: `run` (one ant at a time), `run_observed` (with an observer that may
 //! stop the run), `run_par` (each batch on the rayon pool, bit-identical to `run`), `run_batch`
-//! (the caller evaluates whole batches), all on one loop: ask, evaluate, tell, observe, until a
-//! [`Termination`] applies.
+//! (the caller evaluates whole batches), all on the one loop of the [`Executor`]: ask, evaluate,
+//! tell, observe, until a [`Termination`] applies.
 
 use std::convert::Infallible;
 use std::ops::ControlFlow;
@@ -9,6 +9,7 @@ use std::ops::ControlFlow;
 use rayon::prelude::*;
 
 use super::Acor;
+use crate::executor::{Executor, ExecutorError, RecordObserver};
 use crate::record::{IterationRecord, Solution, Termination};
 use crate::AcorError;
 
@@ -27,18 +28,10 @@ impl Acor {
     where
         F: FnMut(&[f64]) -> f64,
     {
-        let result = self.drive(
-            |batch, costs| {
-                costs.clear();
-                costs.extend(batch.iter().map(|x| objective(x)));
-                Ok::<(), Infallible>(())
-            },
-            None::<fn(&IterationRecord) -> ControlFlow<()>>,
-        );
-        match result {
-            Ok(solution) => solution,
-            Err(never) => match never {},
-        }
+        let result = Executor::new().run(self, |_, batch| {
+            Ok::<_, Infallible>(batch.iter().map(|x| objective(x)).collect())
+        });
+        self.infallible_solution(result)
     }
 
     /// Like [`run`](Acor::run), with `observer` called after every iteration (the initial
@@ -65,18 +58,11 @@ impl Acor {
         F: FnMut(&[f64]) -> f64,
         O: FnMut(&IterationRecord) -> ControlFlow<()>,
     {
-        let result = self.drive(
-            |batch, costs| {
-                costs.clear();
-                costs.extend(batch.iter().map(|x| objective(x)));
-                Ok::<(), Infallible>(())
-            },
-            Some(observer),
-        );
-        match result {
-            Ok(solution) => solution,
-            Err(never) => match never {},
-        }
+        let mut observer = RecordObserver(observer);
+        let result = Executor::new().observe(&mut observer).run(self, |_, batch| {
+            Ok::<_, Infallible>(batch.iter().map(|x| objective(x)).collect())
+        });
+        self.infallible_solution(result)
     }
 
     /// Runs until a [`Termination`] applies, evaluating each batch in parallel on the current
@@ -95,17 +81,10 @@ impl Acor {
     where
         F: Fn(&[f64]) -> f64 + Sync,
     {
-        let result = self.drive(
-            |batch, costs| {
-                batch.par_iter().map(|x| objective(x)).collect_into_vec(costs);
-                Ok::<(), Infallible>(())
-            },
-            None::<fn(&IterationRecord) -> ControlFlow<()>>,
-        );
-        match result {
-            Ok(solution) => solution,
-            Err(never) => match never {},
-        }
+        let result = Executor::new().run(self, |_, batch| {
+            Ok::<_, Infallible>(batch.par_iter().map(|x| objective(x)).collect())
+        });
+        self.infallible_solution(result)
     }
 
     /// The general driver: `batch_objective` receives each whole batch and returns one cost per
@@ -130,47 +109,40 @@ impl Acor {
         F: FnMut(&[Vec<f64>]) -> Vec<f64>,
         O: FnMut(&IterationRecord) -> ControlFlow<()>,
     {
-        self.drive(
-            |batch, costs| {
-                *costs = batch_objective(batch);
-                if costs.len() == batch.len() {
-                    Ok(())
-                } else {
-                    Err(AcorError::CostCountMismatch {
-                        expected: batch.len(),
-                        got: costs.len(),
-                    })
-                }
+        let mut observer = RecordObserver(observer);
+        let result = Executor::new()
+            .observe(&mut observer)
+            .run(self, |_, batch| Ok::<_, Infallible>(batch_objective(batch)));
+        match result {
+            Ok(termination) => Ok(self.solution(termination)),
+            Err(err) => match err.solver_error() {
+                Some(err) => Err(err),
+                // Observer and checkpoint errors need a fallible observer or a sink: none here.
+                None => Ok(self.solution(Termination::StoppedByCaller)),
             },
-            Some(observer),
-        )
-    }
-
-    /// The loop shared by every driver.
-    fn drive<E, Err, O>(&mut self, mut evaluate: E, mut observer: Option<O>) -> Result<Solution, Err>
-    where
-        E: FnMut(&[Vec<f64>], &mut Vec<f64>) -> Result<(), Err>,
-        O: FnMut(&IterationRecord) -> ControlFlow<()>,
-    {
-        let mut costs = Vec::new();
-        loop {
-            if let Some(reason) = self.termination() {
-                return Ok(self.solution(reason));
-            }
-            self.ask_borrowed();
-            evaluate(&self.state.pending, &mut costs)?;
-            self.apply_costs(&costs);
-            if let Some(observer) = observer.as_mut() {
-                if let Some(record) = self.record() {
-                    if observer(&record).is_break() {
-                        return Ok(self.solution(Termination::StoppedByCaller));
-                    }
-                }
-            }
         }
     }
 
-    fn solution(&self, termination: Termination) -> Solution {
+    /// The solution of a driver whose evaluator gives one cost per ant and whose observer cannot
+    /// fail, so that the executor has no error to report.
+    fn infallible_solution(&self, result: Result<Termination, ExecutorError<Infallible>>) -> Solution {
+        // An error would need a wrong number of costs or a failing observer: neither exists here.
+        self.solution(result.unwrap_or(Termination::StoppedByCaller))
+    }
+
+    /// The run's result so far, reported with `termination`.
+    ///
+    /// ```
+    /// let mut opt = acor::Acor::new(&[(0.0, 1.0)], &acor::Params::default(), 3)?;
+    /// let termination = acor::Executor::new()
+    ///     .run(&mut opt, |_, ants: &[Vec<f64>]| Ok::<_, std::convert::Infallible>(ants.iter().map(|x| x[0]).collect()))
+    ///     .expect("nothing fails");
+    /// let sol = opt.solution(termination);
+    /// assert_eq!(sol.evaluations, 10_000);
+    /// assert_eq!(sol.termination, acor::Termination::MaxEvaluations);
+    /// # Ok::<(), acor::AcorError>(())
+    /// ```
+    pub fn solution(&self, termination: Termination) -> Solution {
         let (x, f) = match self.best() {
             Some((x, f)) => (x.to_vec(), f),
             None => (Vec::new(), f64::NAN),
