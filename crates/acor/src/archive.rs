@@ -155,15 +155,19 @@ impl Archive {
         if pos >= self.capacity {
             return None;
         }
-        if self.costs.len() == self.capacity {
-            self.costs.pop();
-            self.xs.truncate((self.capacity - 1) * self.dim);
-        }
-        self.costs.insert(pos, cost);
-        let old_len = self.xs.len();
         let start = pos * self.dim;
-        self.xs.resize(old_len + self.dim, 0.0);
-        self.xs.copy_within(start..old_len, start + self.dim);
+        if self.costs.len() == self.capacity {
+            // Full: shift the members below `pos` down one rank over the worst, in place.
+            let last = self.capacity - 1;
+            self.costs.copy_within(pos..last, pos + 1);
+            self.costs[pos] = cost;
+            self.xs.copy_within(start..last * self.dim, start + self.dim);
+        } else {
+            self.costs.insert(pos, cost);
+            let old_len = self.xs.len();
+            self.xs.resize(old_len + self.dim, 0.0);
+            self.xs.copy_within(start..old_len, start + self.dim);
+        }
         self.xs[start..start + self.dim].copy_from_slice(x);
         Some(pos)
     }

@@ -44,10 +44,12 @@
 //!
 //! * **Costs.** A NaN or infinite cost (either sign) ranks worse than every finite cost and never
 //!   breaks the sort ([`compare_costs`]); ties keep the older solution first.
-//! * **Bounds.** Samples outside the box are redrawn from the same Gaussian (a truncated Gaussian,
-//!   [`BoundsHandling::Resample`], the default); after 16 failed draws the last one is
-//!   reflected at the bound. [`BoundsHandling::Reflect`] and [`BoundsHandling::Clamp`] are
-//!   available. Every point handed out lies within the bounds.
+//! * **Bounds.** Samples outside the box are clamped to the bound ([`BoundsHandling::Clamp`],
+//!   the default, chosen by measurement: far fewer evaluations where the optimum lies on the
+//!   boundary, a few per cent more where it lies inside; see the crate README).
+//!   [`BoundsHandling::Resample`] (a truncated Gaussian, reflected after `max_tries` failed
+//!   draws) and [`BoundsHandling::Reflect`] are available. Every point handed out lies within
+//!   the bounds.
 //! * **Budget.** Evaluations count the initial archive: with k = 50 the first 50 evaluations
 //!   build the archive. The last batch is shortened so that `max_evaluations` is never exceeded.
 //! * **Randomness.** A [`AcorRng`] (ChaCha8) seeded from a `u64`, used only while asking for a

@@ -88,8 +88,11 @@ pub struct Acor {
     state: AcorState,
     /// Cumulative selection probabilities (eq. 15), derived from k and q.
     cum_probs: Vec<f64>,
-    /// Scratch: σ of the current guide, one per variable.
+    /// σ of the guide `sigma_guide`, one per variable (eq. 16), valid for the archive as it is:
+    /// ants of a batch, and batches told no better than the archive's worst, share the guide's σ.
     sigma: Vec<f64>,
+    /// The archive rank whose σ `sigma` holds (`None` once the archive or ξ has changed).
+    sigma_guide: Option<usize>,
     /// Recycled ant buffers, so that a steady-state iteration allocates nothing.
     spare: Vec<Vec<f64>>,
 }
@@ -199,6 +202,7 @@ impl Acor {
         Ok(Acor {
             cum_probs: cumulative_probabilities(k, state.params.q),
             sigma: vec![0.0; dim],
+            sigma_guide: None,
             spare: Vec::new(),
             state,
         })
@@ -224,6 +228,7 @@ impl Acor {
         }
         self.cum_probs = cumulative_probabilities(params.archive_size, params.q);
         self.state.params = params.clone();
+        self.sigma_guide = None;
         Ok(())
     }
 
@@ -390,7 +395,10 @@ impl Acor {
             } else {
                 let u: f64 = state.rng.random();
                 let guide = choose_guide(&self.cum_probs, u);
-                guide_sigma(&state.archive, guide, state.params.xi, &mut self.sigma);
+                if self.sigma_guide != Some(guide) {
+                    guide_sigma(&state.archive, guide, state.params.xi, &mut self.sigma);
+                    self.sigma_guide = Some(guide);
+                }
                 let mean = state.archive.row(guide);
                 for ((&mu, &sd), &(lo, hi)) in mean.iter().zip(&self.sigma).zip(&state.bounds) {
                     ant.push(sample_within(
@@ -413,10 +421,13 @@ impl Acor {
         let n = costs.len().min(state.pending.len());
         if state.archive.is_empty() {
             state.archive.fill_sorted(&state.pending[..n], &costs[..n]);
+            self.sigma_guide = None;
         } else if n > 0 {
             let before = state.archive.cost(0).unwrap_or(f64::NAN);
             for (ant, &cost) in state.pending.iter().zip(costs) {
-                state.archive.insert(ant, cost);
+                if state.archive.insert(ant, cost).is_some() {
+                    self.sigma_guide = None;
+                }
             }
             let after = state.archive.cost(0).unwrap_or(f64::NAN);
             state.iterations += 1;

@@ -11,10 +11,13 @@ use crate::AcorError;
 
 /// How a Gaussian sample that falls outside `[lo, hi]` is brought back into the box.
 ///
-/// The default is [`BoundsHandling::Resample`]: the variable is redrawn from the same Gaussian
-/// until it lands inside, which samples the Gaussian kernel truncated to the box (the density the
-/// paper's `a ≤ x ≤ b` implies). After `max_tries` failed draws the last draw is reflected, and a
-/// final clamp guards against rounding, so a sample is always within the bounds.
+/// The default is [`BoundsHandling::Clamp`], chosen by measurement (the crate README, `cargo run
+/// -p acor --release --example benchmarks -- bounds`): over 20 seeds its median evaluations to
+/// success are 1.1–22× fewer than resampling's where the optimum lies on the boundary of the box
+/// (a corner, a face, or beyond it), and between 6 % fewer and 9 % more where it lies inside. [`BoundsHandling::Resample`] redraws
+/// the variable from the same Gaussian until it lands inside, which samples the Gaussian kernel
+/// truncated to the box; after `max_tries` failed draws the last draw is reflected, and a final
+/// clamp guards against rounding, so a sample is always within the bounds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BoundsHandling {
@@ -25,13 +28,15 @@ pub enum BoundsHandling {
     },
     /// Reflect at the violated bound (folded repeatedly for far excursions).
     Reflect,
-    /// Clamp to the violated bound (puts probability mass exactly on the bound).
+    /// Clamp to the violated bound (puts probability mass exactly on the bound, so an optimum
+    /// on the bound is reached exactly); the default.
     Clamp,
 }
 
 impl Default for BoundsHandling {
+    /// [`BoundsHandling::Clamp`] (see the measurement above).
     fn default() -> Self {
-        BoundsHandling::Resample { max_tries: 16 }
+        BoundsHandling::Clamp
     }
 }
 
@@ -67,13 +72,13 @@ pub struct Params {
     /// Stop after this many consecutive iterations without a strict improvement of the best cost
     /// (default `None`; must be ≥ 1 when given).
     pub stagnation_limit: Option<usize>,
-    /// How samples are kept within the bounds (default [`BoundsHandling::Resample`]).
+    /// How samples are kept within the bounds (default [`BoundsHandling::Clamp`]).
     pub bounds_handling: BoundsHandling,
 }
 
 impl Default for Params {
     /// k = 50, m = 2, q = 10⁻⁴, ξ = 0.85 (Socha & Dorigo, 2008), 10 000 evaluations, no target,
-    /// no iteration or stagnation limit, resampling at the bounds.
+    /// no iteration or stagnation limit, clamping at the bounds.
     fn default() -> Self {
         Params {
             archive_size: 50,
@@ -161,6 +166,14 @@ mod tests {
         assert_eq!(p.q, 1e-4);
         assert_eq!(p.xi, 0.85);
         assert!(p.validate().is_ok());
+    }
+
+    #[test]
+    fn default_bounds_handling_is_clamp_as_measured() {
+        // Chosen from `cargo run -p acor --release --example benchmarks -- bounds` (crate README);
+        // `tests/test_functions.rs` checks the evaluations it buys on boundary optima.
+        assert_eq!(Params::default().bounds_handling, BoundsHandling::Clamp);
+        assert_eq!(BoundsHandling::default(), BoundsHandling::Clamp);
     }
 
     #[test]

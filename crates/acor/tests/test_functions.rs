@@ -4,38 +4,35 @@
 //! `evaluations` is the number of evaluations to success.
 
 use acor::test_functions::{
-    branin, ellipsoid, goldstein_price, rosenbrock, sphere, success_threshold, BRANIN_MIN,
+    branin, ellipsoid, goldstein_price, rosenbrock, sphere, sphere_at_corner, trials, Trials, BRANIN_MIN,
 };
 
-const SEEDS: u64 = 20;
-
-struct Outcome {
-    successes: usize,
-    median_evaluations: f64,
-}
-
-fn run_case(f: fn(&[f64]) -> f64, bounds: &[(f64, f64)], f_opt: f64) -> Outcome {
+fn run_case(f: fn(&[f64]) -> f64, bounds: &[(f64, f64)], f_opt: f64) -> Trials {
     let params = acor::Params {
         max_evaluations: 10_000,
-        target_cost: Some(success_threshold(f_opt)),
         ..acor::Params::default()
     };
-    let mut evaluations: Vec<usize> = (0..SEEDS)
-        .map(|seed| acor::minimize(f, bounds, &params, seed))
-        .filter(|sol| (sol.f - f_opt).abs() < 1e-4 * f_opt.abs() + 1e-4)
-        .map(|sol| sol.evaluations)
-        .collect();
-    evaluations.sort_unstable();
-    let n = evaluations.len();
-    let median_evaluations = match n {
-        0 => f64::NAN,
-        _ if n % 2 == 1 => evaluations[n / 2] as f64,
-        _ => (evaluations[n / 2 - 1] + evaluations[n / 2]) as f64 / 2.0,
-    };
-    Outcome {
-        successes: n,
-        median_evaluations,
-    }
+    trials(f, bounds, f_opt, &params, 0..20)
+}
+
+/// The default bounds handling (clamp) was chosen for optima on the boundary; resampling needs
+/// 775 and 873 median evaluations on these two (crate README), clamping 56 and 361.
+#[test]
+fn default_bounds_handling_reaches_boundary_optima_quickly() {
+    let corner = run_case(rosenbrock, &[(-5.0, 1.0); 2], 0.0);
+    assert_eq!(corner.successes, 20);
+    assert!(
+        corner.median_evaluations <= 100.0,
+        "median {}",
+        corner.median_evaluations
+    );
+    let corner_10d = run_case(sphere_at_corner, &[(-3.0, 7.0); 10], 0.0);
+    assert_eq!(corner_10d.successes, 20);
+    assert!(
+        corner_10d.median_evaluations <= 500.0,
+        "median {}",
+        corner_10d.median_evaluations
+    );
 }
 
 #[test]

@@ -9,18 +9,58 @@ use crate::archive::Archive;
 use crate::params::BoundsHandling;
 
 /// σ^i = ξ Σ_r |S_r^i − S_guide^i| / (k − 1) for every variable i (eq. 16), into `sigma`.
+///
+/// Each sum runs over the ranks in order (the guide's own term, an exact zero, is skipped: adding
+/// +0 to a sum ≥ 0 changes no bit), so every specialisation below gives the same bits; up to 16
+/// variables the sums are kept in registers.
 pub(super) fn guide_sigma(archive: &Archive, guide: usize, xi: f64, sigma: &mut [f64]) {
-    let dim = archive.dim();
-    let guide_x = archive.row(guide);
-    sigma.fill(0.0);
-    for row in archive.flat().chunks_exact(dim) {
-        for ((s, &v), &g) in sigma.iter_mut().zip(row).zip(guide_x) {
-            *s += (v - g).abs();
-        }
+    macro_rules! fixed {
+        ($($d:literal)*) => {
+            match archive.dim() {
+                $($d => sums_fixed::<$d>(archive, guide, sigma),)*
+                _ => sums_any(archive, guide, sigma),
+            }
+        };
     }
+    fixed!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
     let scale = xi / (archive.len().max(2) - 1) as f64;
     for s in sigma.iter_mut() {
         *s *= scale;
+    }
+}
+
+/// Σ_r |S_r^i − S_guide^i| for a dimension D known at compile time.
+fn sums_fixed<const D: usize>(archive: &Archive, guide: usize, sigma: &mut [f64]) {
+    let Ok(guide_x) = <&[f64; D]>::try_from(archive.row(guide)) else {
+        return sums_any(archive, guide, sigma);
+    };
+    let mut acc = [0.0; D];
+    for (rank_idx, row) in archive.flat().chunks_exact(D).enumerate() {
+        let Ok(row) = <&[f64; D]>::try_from(row) else {
+            continue; // never: the chunks have D variables
+        };
+        if rank_idx == guide {
+            continue;
+        }
+        for i in 0..D {
+            acc[i] += (row[i] - guide_x[i]).abs();
+        }
+    }
+    sigma.copy_from_slice(&acc);
+}
+
+/// Σ_r |S_r^i − S_guide^i| for any dimension.
+fn sums_any(archive: &Archive, guide: usize, sigma: &mut [f64]) {
+    let dim = archive.dim();
+    let guide_x = archive.row(guide);
+    sigma.fill(0.0);
+    for (rank_idx, row) in archive.flat().chunks_exact(dim).enumerate() {
+        if rank_idx == guide {
+            continue;
+        }
+        for ((s, &v), &g) in sigma.iter_mut().zip(row).zip(guide_x) {
+            *s += (v - g).abs();
+        }
     }
 }
 
