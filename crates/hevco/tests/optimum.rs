@@ -106,7 +106,12 @@ fn no_point_of_a_fine_local_grid_beats_the_optimum_by_half_a_percent() {
 
 #[test]
 fn full_coarse_sweep_loses_no_point_to_a_missed_inner_search() {
-    let s = study(Config::default());
+    // The τ search and its rescue (the paper's inner loop): every point of the box either has a
+    // feasible τ found by the search or none in a dense scan.
+    let s = study(Config {
+        control: hevco::control::ControlConfig::paper(),
+        ..Config::default()
+    });
     let grid = sweep(
         &s,
         &GridRange::parse("30:120:10", "ice").unwrap(),

@@ -52,6 +52,8 @@ fn ten_seeds_agree_on_the_optimum_cost_within_half_a_percent() {
         .map(|seed| {
             let r = run(Config {
                 seed,
+                dp_reference: false,
+                sequential_baseline: false,
                 ..Config::default()
             });
             assert!(r.after.all_ok, "seed {seed}");

@@ -1,0 +1,110 @@
+//! Issue 13: the control vector against dynamic programming, τ alone as the paper's inner loop, and
+//! the sequential baseline. Figures measured with `hevco tune --ice-kw 60 --batt-kwh 15 --em-kw 70
+//! --cycle C --json` (gap to DP, %): NEDC 1.14, UDDS 3.49, HWFET 2.42, WLTC class 3a 4.16 with the
+//! vector; 19.63, 18.75, 24.93, 20.46 with τ alone.
+
+use std::ops::ControlFlow;
+
+use hevco::config::Config;
+use hevco::control::ControlConfig;
+use hevco::study::Study;
+use hevco_sim::cycle::DriveCycle;
+use hevco_sim::maps::{default_engine_map, default_motor_map};
+use hevco_sim::vehicle::Design;
+
+const CYCLE_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/cycles/");
+
+fn shared(name: &str) -> DriveCycle {
+    let path = format!("{CYCLE_DIR}{name}.csv");
+    let file = std::fs::File::open(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    DriveCycle::from_csv_reader(std::io::BufReader::new(file), name).unwrap()
+}
+
+fn study(config: Config, cycle: DriveCycle) -> Study {
+    Study::new(config, default_engine_map(), default_motor_map(), cycle).unwrap()
+}
+
+const TUNE_DESIGN: Design = Design {
+    ice_kw: 60.0,
+    batt_kwh: 15.0,
+    em_kw: 70.0,
+};
+
+fn tune_gap(config: Config, cycle: DriveCycle) -> (bool, f64) {
+    let r = study(config, cycle).tune(TUNE_DESIGN).unwrap();
+    let dp = r.dp_reference.expect("dp reference on by default");
+    assert!(dp.dp_all_ok);
+    (r.all_ok, dp.gap_pct)
+}
+
+#[test]
+fn tuned_rules_are_within_five_percent_of_dp_on_four_cycles() {
+    for (name, cycle, tau_alone_min) in [
+        ("NEDC", DriveCycle::nedc(), 19.0),
+        ("UDDS", shared("udds"), 18.0),
+        ("HWFET", shared("hwfet"), 24.0),
+        ("WLTC 3a", shared("wltc_class3a"), 20.0),
+    ] {
+        let (ok, gap) = tune_gap(Config::default(), cycle.clone());
+        eprintln!("{name}: vector gap {gap:.2} %");
+        assert!(ok, "{name}: constraints broken");
+        assert!(gap <= 5.0, "{name}: gap {gap:.2} % (measured ≤ 4.16 %)");
+        let paper = Config {
+            control: ControlConfig::paper(),
+            ..Config::default()
+        };
+        let (ok, gap_tau) = tune_gap(paper, cycle);
+        assert!(ok, "{name}: τ alone breaks a constraint");
+        assert!(gap_tau >= tau_alone_min, "{name}: τ alone gap {gap_tau:.2} %");
+    }
+}
+
+#[test]
+fn tau_alone_is_the_papers_inner_loop_bit_for_bit() {
+    // The default study of session 2 (τ alone, before the control vector existed).
+    let config = Config {
+        control: ControlConfig::paper(),
+        sequential_baseline: false,
+        ..Config::default()
+    };
+    let r = study(config, DriveCycle::nedc())
+        .run(|_| ControlFlow::Continue(()))
+        .unwrap();
+    assert_eq!(r.after.cost_eur, 14833.884328661352);
+    assert_eq!(r.after.fuel_l_per_100km, 3.1934484416546205);
+    assert_eq!(r.evaluations.simulations, 10997);
+    assert!(r.sequential.is_none());
+}
+
+#[test]
+fn default_study_is_within_five_percent_of_dp_and_beats_the_sequential_design() {
+    let r = study(Config::default(), DriveCycle::nedc())
+        .run(|_| ControlFlow::Continue(()))
+        .unwrap();
+    assert!(r.after.all_ok);
+    let gap = r.dp_reference.unwrap().gap_pct;
+    assert!(gap <= 5.0, "gap {gap:.2} % (measured 2.48 %)");
+    let seq = r.sequential.expect("the sequential baseline runs by default");
+    // With the paper's rules fixed at τ = 20 s no design of the box sustains charge: stage 1 ends on
+    // the least-violating design, and tuning its control afterwards cannot repair its battery.
+    assert!(!seq.feasible_found);
+    assert!(!seq.after.all_ok || seq.after.cost_eur >= r.after.cost_eur);
+    // The tuned control is reported by name.
+    let c = r.after.design.control;
+    assert!(
+        c.engine_min_load_fraction > 0.0 && c.engine_max_load_fraction < 1.0,
+        "{c:?}"
+    );
+}
+
+#[test]
+fn tune_rejects_a_vector_without_tau_and_bounds_outside_ems() {
+    let mut config = Config::default();
+    config.control.tune = vec![hevco::control::ControlParam::EngineOnFraction];
+    let e = config.validate().unwrap_err().to_string();
+    assert!(e.contains("control.tune") && e.contains("tau_s"), "{e}");
+    let mut config = Config::default();
+    config.control.charge_trigger_soc = [0.6, 0.85];
+    let e = config.validate().unwrap_err().to_string();
+    assert!(e.contains("control.charge_trigger_soc"), "{e}");
+}
