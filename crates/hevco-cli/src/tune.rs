@@ -37,19 +37,14 @@ pub(crate) fn run_tune(a: TuneArgs) -> Result<Outcome> {
     let study = build_study(&a.common, &config)?;
     let r = study.tune(design)?;
     if a.json {
-        let mut v = serde_json::to_value(&r)?;
-        if let Some(obj) = v.as_object_mut() {
-            obj.insert("cycle".into(), study.cycle().name.clone().into());
-            obj.insert("formulation".into(), config.ems.formulation.name().into());
-        }
-        output::print(&format!("{}\n", serde_json::to_string_pretty(&v)?))?;
+        output::print(&format!("{}\n", serde_json::to_string_pretty(&r)?))?;
     } else {
         let mut text = format!(
             "tuned control of {:.1} kW / {:.2} kWh / {:.1} kW on {} ({} formulation, {} runs)\n",
             design.ice_kw,
             design.batt_kwh,
             design.em_kw,
-            study.cycle().name,
+            r.cycle,
             config.ems.formulation.name(),
             r.evaluations
         );

@@ -7,6 +7,7 @@
 //!   JSON checkpoints), `Evaluation` (one outer candidate, picklable), `simulate` and sweeps;
 //! - [`acor`] — `Acor` (ask/tell ACO_R for any Python objective) and `acor_minimize` (a test function
 //!   run entirely in Rust);
+//! - [`tune`] — `tune_design`: the inner loop alone for one design (`hevco tune --json`);
 //! - [`inputs`] — config, cycle and map loading with the CLI's one-line messages.
 //!
 //! Every computation runs with the GIL released (`Python::allow_threads`). Errors are `ValueError`s
@@ -17,6 +18,7 @@ mod acor;
 mod inputs;
 mod pool;
 mod study;
+mod tune;
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -37,5 +39,6 @@ fn _hevco(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<study::Evaluation>()?;
     m.add_class::<acor::PyAcor>()?;
     m.add_function(wrap_pyfunction!(acor::acor_minimize, m)?)?;
+    m.add_function(wrap_pyfunction!(tune::tune_design, m)?)?;
     Ok(())
 }

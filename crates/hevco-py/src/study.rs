@@ -31,7 +31,7 @@ use crate::value_error;
 /// A configured co-design study (config, cycle and maps loaded and validated).
 #[pyclass(module = "hevco._hevco", frozen)]
 pub struct Study {
-    study: core::Study,
+    pub(crate) study: core::Study,
     portable: Portable,
 }
 

@@ -14,6 +14,7 @@ use hevco_sim::vehicle::Vehicle;
 use crate::config::Bounds;
 use crate::study::{Outcome, StudyResult};
 
+mod codesign;
 mod logs;
 pub use logs::{convergence_csv, history_csv, inner_convergence_csv};
 
@@ -437,6 +438,7 @@ pub fn tables_markdown(result: &StudyResult, bounds: &Bounds) -> String {
             if d.dp_all_ok { "" } else { " (the DP run breaks a constraint)" }
         );
     }
+    t.push_str(&codesign::codesign_markdown(result));
     let _ = writeln!(t, "## Performance (quasi-static)\n");
     let pc = &result.performance_requirements;
     let req = |on: bool, text: String| if pc.enabled && on { text } else { "—".to_string() };

@@ -38,6 +38,7 @@ __all__ = [
     "optimize",
     "simulate",
     "sweep",
+    "tune",
     "DESIGN_KEYS",
     "TRACE_COLUMNS",
 ]
@@ -485,6 +486,36 @@ def optimize(
     )
     result = study.run(threads=threads, progress=progress)
     return result if with_history else result_without_history(result)
+
+
+def tune(
+    design: Optional[Mapping[str, float]] = None,
+    cycle: CycleLike = None,
+    config: ConfigLike = None,
+    engine_map: Optional[PathLike] = None,
+    motor_map: Optional[PathLike] = None,
+    seed: Optional[int] = None,
+    cycle_name: str = "custom",
+) -> dict:
+    """Tunes the controller of one design (the inner loop alone), like ``hevco tune --json``, and
+    returns its object: ``control`` (the tuned vector by name), ``fuel_l_per_100km``, ``all_ok``,
+    ``constraints``, ``margins``, ``dp_reference`` (``fuel_l_per_100km_dp``, ``gap_pct``) and the
+    full ``outcome``. ``design`` has any of ``ice_kw``, ``batt_kwh``, ``em_kw`` (missing keys: the
+    config's design); ``cycle`` as for :func:`optimize` (a mix is tuned as a study tunes it).
+
+    >>> r = hevco.tune({"ice_kw": 60, "batt_kwh": 15, "em_kw": 70})
+    >>> r["dp_reference"]["gap_pct"]
+    """
+    design = dict(design or {})
+    allowed = ("ice_kw", "batt_kwh", "em_kw")
+    unknown = sorted(set(design) - set(allowed))
+    if unknown:
+        raise ValueError(f"design: unknown key `{unknown[0]}`; allowed: {', '.join(allowed)}")
+    study = Study(
+        config, cycle=cycle, engine_map=engine_map, motor_map=motor_map, seed=seed,
+        cycle_name=cycle_name,
+    )
+    return json.loads(_hevco.tune_design(study._core, **design))
 
 
 def sweep(

@@ -208,3 +208,11 @@ class Study:
     ) -> str: ...
     def grid(self, ice_kw: str, batt_kwh: str, em_kw: str) -> list[list[float]]: ...
     def sweep(self, ice_kw: str, batt_kwh: str, em_kw: str, threads: Optional[int] = None) -> str: ...
+
+def tune_design(
+    study: Study,
+    ice_kw: Optional[float] = None,
+    batt_kwh: Optional[float] = None,
+    em_kw: Optional[float] = None,
+) -> str:
+    """Tunes the controller of one design on the study's cycles (``hevco tune --json``); JSON text."""

@@ -6,6 +6,10 @@ use super::*;
 /// What tuning the controller of one design gives.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TuneResult {
+    /// The cycles (names joined by " + ").
+    pub cycle: String,
+    /// The formulation of the run.
+    pub formulation: hevco_sim::ems::Formulation,
     /// The design with its tuned control.
     pub design: DesignPoint,
     /// The tuned control vector: each tuned parameter by name (τ in s).
@@ -51,6 +55,13 @@ impl Study {
             .map(|&p| (p.name().to_owned(), p.get(&ems)))
             .collect();
         Ok(TuneResult {
+            cycle: self
+                .cycles
+                .iter()
+                .map(|c| c.cycle.name.clone())
+                .collect::<Vec<_>>()
+                .join(" + "),
+            formulation: self.config.ems.formulation,
             design: point,
             control,
             fuel_l_per_100km: outcome.fuel_l_per_100km,
