@@ -40,6 +40,9 @@ const KNOB: ControlParam = ControlParam::EngineMinLoadFraction;
 /// The knob's first step from its guess (then secant steps on ΔSoC).
 const KNOB_FIRST_STEP: f64 = 0.03;
 
+/// Where the knob aims ΔSoC, in units of ε₀, once a charge-sustaining run broke another constraint.
+const KNOB_HIGH_TARGET: f64 = 0.8;
+
 /// Largest number of runs per candidate spent on the knob.
 pub const KNOB_EVALUATIONS: usize = 4;
 
@@ -231,6 +234,7 @@ impl Study {
             acor::Acor::with_starts(&bounds, &params, seed, &starts).map_err(invalid)?
         };
         let [k_lo, k_hi] = self.config.control.bounds(KNOB).unwrap_or([0.0, 0.0]);
+        let eps = self.options(false).limits.charge_sustaining_eps;
         let mut knob_guess = self
             .config
             .control
@@ -258,7 +262,16 @@ impl Study {
                     let mut k0 = knob_guess.clamp(k_lo, k_hi);
                     let mut t0 = run(k0, &mut points, &mut tried);
                     let mut best = (t0.objective, k0, t0.ok);
-                    let first = if t0.dsoc < 0.0 {
+                    // ΔSoC aimed at: 0, or near the top of the band when a charge-sustaining run
+                    // breaks another constraint (a higher SoC at the last braking lowers its
+                    // charging current: the C-rate edge of a small pack).
+                    let retarget = |t: &Tried| t.dsoc.abs() < eps && !t.others_ok;
+                    let mut target = if retarget(&t0) {
+                        KNOB_HIGH_TARGET * eps
+                    } else {
+                        0.0
+                    };
+                    let first = if t0.dsoc < target {
                         KNOB_FIRST_STEP
                     } else {
                         -KNOB_FIRST_STEP
@@ -272,9 +285,12 @@ impl Study {
                         if t1.objective < best.0 {
                             best = (t1.objective, k1, t1.ok);
                         }
+                        if retarget(&t1) {
+                            target = KNOB_HIGH_TARGET * eps;
+                        }
                         let slope = (t1.dsoc - t0.dsoc) / (k1 - k0);
                         let next = if slope > 0.0 && slope.is_finite() {
-                            k1 - t1.dsoc / slope
+                            k1 - (t1.dsoc - target) / slope
                         } else {
                             k1 + 2.0 * (k1 - k0)
                         };
@@ -311,6 +327,37 @@ impl Study {
             }
             t.ok
         };
+        if vector && !tried.iter().any(|t| t.ok) {
+            // The vector found nothing feasible: the paper's τ search (with its rescue) on the `[ems]`
+            // rules, so that tuning more never loses a design τ alone would keep.
+            let mut config = self.config.clone();
+            config.control = crate::control::ControlConfig::paper();
+            let fallback = self
+                .reconfigured(config)?
+                .optimize_control(design, seed, record, false)?;
+            let evaluations = tried.len() + fallback.evaluations;
+            let mut points = points;
+            points.extend(fallback.points.into_iter().map(|p| InnerPoint {
+                evaluation: p.evaluation + tried.len(),
+                best_objective: p.best_objective.min(best_so_far),
+                ..p
+            }));
+            return Ok(if fallback.objective < f {
+                TunedControl {
+                    evaluations,
+                    points,
+                    ..fallback
+                }
+            } else {
+                TunedControl {
+                    tau_s: 10f64.powf(x),
+                    control: c,
+                    objective: f,
+                    evaluations,
+                    points,
+                }
+            });
+        }
         if !tried.iter().any(|t| t.ok) {
             // Along τ, the other parameters at the best found.
             let rules = c;
