@@ -66,14 +66,14 @@ pub(crate) fn run_sweep(a: SweepArgs) -> Result<Outcome> {
     if n > 200_000 {
         anyhow::bail!("sweep: {n} grid points; allowed: at most 200 000 (use coarser steps)");
     }
-    let study = build_study(&a.common, &config)?;
+    let (study, recorded) = build_study(&a.common, &config)?;
     let staging = a.run.staging(&SWEEP)?;
     let pool = thread_pool(a.run.threads)?;
     let started = std::time::Instant::now();
     let bar = progress_bar(a.run.quiet, n, "sweep");
-    let points = pool.install(|| sweep::sweep(&study, &ice, &batt, &em));
+    let points = pool.install(|| sweep::sweep_observed(&study, &ice, &batt, &em, |_| bar.inc(1)));
     bar.finish_and_clear();
-    staging.write("config.toml", config.to_toml_string().as_bytes())?;
+    staging.write("config.toml", recorded.to_toml_string().as_bytes())?;
     staging.write("sweep.csv", sweep::sweep_csv(&points).as_bytes())?;
     figures::write_sweep_figures(&staging, &points)?;
     let dir = staging.commit()?;
@@ -106,7 +106,7 @@ pub(crate) fn run_pareto(a: ParetoArgs) -> Result<Outcome> {
     if !(2..=50).contains(&a.points) {
         anyhow::bail!("--points: got {}; allowed: 2 to 50 runs", a.points);
     }
-    let study = build_study(&a.common, &config)?;
+    let (study, recorded) = build_study(&a.common, &config)?;
     let staging = a.run.staging(&PARETO)?;
     let pool = thread_pool(a.run.threads)?;
     let stop = interrupt_flag();
@@ -130,15 +130,16 @@ pub(crate) fn run_pareto(a: ParetoArgs) -> Result<Outcome> {
         }
         Err(e) => return Err(e.into()),
     };
-    staging.write("config.toml", config.to_toml_string().as_bytes())?;
+    staging.write("config.toml", recorded.to_toml_string().as_bytes())?;
     staging.write("pareto.csv", hevco::pareto::pareto_csv(&result).as_bytes())?;
     staging.write("pareto.json", serde_json::to_string_pretty(&result)?.as_bytes())?;
     let svg = hevco::plots::pareto_svg(&result).context("drawing the Pareto front")?;
     staging.write("pareto.svg", svg.as_bytes())?;
     let dir = staging.commit()?;
     let mut text = format!(
-        "Pareto front: {} non-dominated designs from {} runs, {} simulations in {:.2} s\n",
+        "Pareto front: {} non-dominated designs (ε-dominance, ε = {} L/100 km: each burns more than ε less than every cheaper one) from {} runs, {} simulations in {:.2} s\n",
         result.front.len(),
+        result.epsilon_fuel_l_per_100km,
         result.runs.len(),
         result.simulations,
         result.elapsed_s

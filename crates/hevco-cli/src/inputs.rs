@@ -1,6 +1,6 @@
 //! Reading the user's files: configuration, drive cycle and maps, with errors that name the file.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use anyhow::{Context, Result};
@@ -55,49 +55,89 @@ pub fn cycle(spec: &str) -> Result<DriveCycle> {
     Ok(DriveCycle::from_csv_reader(text.as_bytes(), spec)?)
 }
 
-/// The one cycle of `simulate`: the given one, else the NEDC (mixes are for studies).
-pub fn simulate_cycle(specs: &[String]) -> Result<DriveCycle> {
-    if specs.len() > 1 {
-        anyhow::bail!(
-            "--cycle: got {} cycles; allowed: one cycle for `simulate` (mixes are for optimize, sweep and pareto)",
-            specs.len()
-        );
+/// The cycles of a study as (spec, weight): `--cycle` specs (`SPEC[@WEIGHT]`) if any, else the
+/// configuration's `[[cycles]]` (paths relative to the configuration file), else the NEDC.
+pub fn cycle_specs(
+    specs: &[String],
+    config: &Config,
+    config_path: Option<&Path>,
+) -> Result<Vec<(String, f64)>> {
+    if !specs.is_empty() {
+        return specs
+            .iter()
+            .map(|spec| match spec.rsplit_once('@') {
+                Some((p, w)) => {
+                    let weight: f64 = w
+                        .trim()
+                        .parse()
+                        .ok()
+                        .filter(|w: &f64| w.is_finite() && *w > 0.0)
+                        .ok_or_else(|| {
+                            anyhow::anyhow!(
+                                "--cycle {spec}: got weight `{w}`; allowed: FILE@WEIGHT with a weight > 0"
+                            )
+                        })?;
+                    Ok((p.to_string(), weight))
+                }
+                None => Ok((spec.clone(), 1.0)),
+            })
+            .collect();
     }
-    cycle(specs.first().map_or("nedc", String::as_str))
+    if config.cycles.is_empty() {
+        return Ok(vec![("nedc".to_string(), 1.0)]);
+    }
+    Ok(config.cycle_specs(config_path.and_then(Path::parent)))
 }
 
-/// The cycles of a study: `--cycle` specs (`SPEC[@WEIGHT]`) if any, else the configuration's
-/// `[[cycles]]` (paths relative to the configuration file), else the NEDC.
+/// The cycles of a study (see [`cycle_specs`]), read.
 pub fn cycles(
     specs: &[String],
     config: &Config,
     config_path: Option<&Path>,
 ) -> Result<Vec<(DriveCycle, f64)>> {
-    if !specs.is_empty() {
-        return specs
-            .iter()
-            .map(|spec| {
-                let (path, weight) = match spec.rsplit_once('@') {
-                    Some((p, w)) => {
-                        let weight: f64 = w.trim().parse().ok().filter(|w: &f64| w.is_finite() && *w > 0.0).ok_or_else(|| {
-                            anyhow::anyhow!("--cycle {spec}: got weight `{w}`; allowed: FILE@WEIGHT with a weight > 0")
-                        })?;
-                        (p, weight)
-                    }
-                    None => (spec.as_str(), 1.0),
-                };
-                Ok((cycle(path)?, weight))
-            })
-            .collect();
-    }
-    if config.cycles.is_empty() {
-        return Ok(vec![(DriveCycle::nedc(), 1.0)]);
-    }
-    config
-        .cycle_specs(config_path.and_then(Path::parent))
+    cycle_specs(specs, config, config_path)?
         .into_iter()
         .map(|(spec, weight)| Ok((cycle(&spec)?, weight)))
         .collect()
+}
+
+/// The map file of a study: the flag's, else the configuration's `[maps]` key (relative to the
+/// configuration file), else none (the default map).
+pub fn map_path(flag: Option<&Path>, key: Option<&str>, config_path: Option<&Path>) -> Option<PathBuf> {
+    flag.map(Path::to_path_buf)
+        .or_else(|| key.map(|k| hevco::config::MapsConfig::resolve(k, config_path.and_then(Path::parent))))
+}
+
+/// `config` as it goes into a results folder: its cycles and maps those the study used, files as
+/// absolute paths, so that `--config results/config.toml` (and `simulate --from`) runs the same study.
+pub fn config_for_results(
+    config: &Config,
+    cycle_specs: &[(String, f64)],
+    engine_map: Option<&Path>,
+    motor_map: Option<&Path>,
+) -> Config {
+    let absolute = |p: &Path| {
+        std::path::absolute(p)
+            .unwrap_or_else(|_| p.to_path_buf())
+            .display()
+            .to_string()
+    };
+    let mut out = config.clone();
+    out.cycles = cycle_specs
+        .iter()
+        .map(|(spec, weight)| hevco::config::CycleEntry {
+            path: if cycles::is_builtin(spec) {
+                spec.clone()
+            } else {
+                absolute(Path::new(spec))
+            },
+            weight: *weight,
+        })
+        .collect();
+    out.maps.engine = engine_map.map(absolute);
+    out.maps.motor = motor_map.map(absolute);
+    out.maps.battery = config.maps.battery.as_deref().map(|p| absolute(Path::new(p)));
+    out
 }
 
 /// The engine map: the default, or a file.

@@ -14,6 +14,9 @@ use grid::{run_pareto, run_sweep, ParetoArgs, SweepArgs};
 mod inputs;
 mod output;
 mod results;
+mod simulate;
+
+use simulate::SimulateArgs;
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -25,12 +28,8 @@ use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
 
 use hevco::config::Config;
-use hevco::report::{self, RunReport};
+use hevco::report;
 use hevco::study::{DesignPoint, Study, StudyResult, StudyState};
-use hevco_sim::cost::powertrain_cost;
-use hevco_sim::ems::EmsParams;
-use hevco_sim::sim::SimOptions;
-use hevco_sim::vehicle::{Design, Vehicle};
 
 /// Co-design of parallel hybrid electric vehicles: simulate, optimize, sweep.
 #[derive(Debug, Parser)]
@@ -111,6 +110,10 @@ struct CommonArgs {
     /// Motor efficiency map (hevco TOML, or ADVISOR-derived reference TOML).
     #[arg(long, value_name = "FILE")]
     motor_map: Option<PathBuf>,
+    /// Battery cell tables (CSV: a first-order Thevenin table, or ADVISOR's Rint table, as the shared
+    /// reference files are); they replace the `[battery]` tables.
+    #[arg(long, value_name = "FILE.csv")]
+    battery_map: Option<PathBuf>,
 }
 
 impl CommonArgs {
@@ -120,49 +123,30 @@ impl CommonArgs {
         if let Some(f) = &self.formulation {
             config.ems.formulation = f.parse()?;
         }
+        let cfg = self.config.as_deref();
+        if let Some(path) = inputs::map_path(self.battery_map.as_deref(), config.maps.battery.as_deref(), cfg)
+        {
+            let text = inputs::read_text(&path, "battery map")?;
+            config.battery =
+                hevco_sim::maps::battery_from_csv(&text, &path.display().to_string(), &config.battery)?;
+            config.maps.battery = Some(path.display().to_string());
+            if self.battery_map.is_some() {
+                config
+                    .validate()
+                    .map_err(|e| anyhow::anyhow!("{e} (from --battery-map)"))?;
+            }
+        }
         Ok(config)
     }
-}
 
-#[derive(Debug, Args)]
-struct SimulateArgs {
-    #[command(flatten)]
-    common: CommonArgs,
-    /// Engine power, kW (default: the config's design, 84).
-    #[arg(long, allow_negative_numbers = true)]
-    ice_kw: Option<f64>,
-    /// Battery energy, kWh (default 9).
-    #[arg(long, allow_negative_numbers = true)]
-    batt_kwh: Option<f64>,
-    /// Motor power, kW (default 97).
-    #[arg(long, allow_negative_numbers = true)]
-    em_kw: Option<f64>,
-    /// Low-pass-filter time constant τ, s (default 20).
-    #[arg(long, allow_negative_numbers = true)]
-    tau_s: Option<f64>,
-    /// Energy management: `rule` (the paper's rules with the low-pass filter, τ = --tau-s), `ecms`
-    /// (equivalent-consumption minimisation, its equivalence factor found for charge sustaining unless
-    /// --ecms-s), `dp` (the global optimum by dynamic programming: the fuel lower bound of the design).
-    /// Example: `hevco simulate --ems dp --dp-soc-points 401`.
-    #[arg(long, default_value = "rule", value_parser = ["rule", "ecms", "dp"])]
-    ems: String,
-    /// DP: SoC grid points over the window of eq. 22 (71.05–88.95 % by default).
-    #[arg(long, default_value_t = 201)]
-    dp_soc_points: usize,
-    /// DP: engine-power points per step, from 0 to the engine's maximum at that speed.
-    #[arg(long, default_value_t = 51)]
-    dp_control_points: usize,
-    /// ECMS equivalence factor s, W of fuel power per W of battery power (default: found by bisection
-    /// so that the run is charge-sustaining).
-    #[arg(long, allow_negative_numbers = true)]
-    ecms_s: Option<f64>,
-    /// Write the per-step trace to this CSV file (`-`: standard output; the summary then goes to stderr
-    /// unless --json). A symlink is followed, a FIFO or device written directly.
-    #[arg(long, value_name = "FILE.csv")]
-    trace: Option<PathBuf>,
-    /// Print one JSON object on stdout instead of the table.
-    #[arg(long)]
-    json: bool,
+    /// The engine and motor map files: the flags, else the config's `[maps]`, else none (defaults).
+    fn map_paths(&self, config: &Config) -> (Option<PathBuf>, Option<PathBuf>) {
+        let cfg = self.config.as_deref();
+        (
+            inputs::map_path(self.engine_map.as_deref(), config.maps.engine.as_deref(), cfg),
+            inputs::map_path(self.motor_map.as_deref(), config.maps.motor.as_deref(), cfg),
+        )
+    }
 }
 
 #[derive(Debug, Args)]
@@ -258,7 +242,7 @@ fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
-        Command::Simulate(a) => run_simulate(a),
+        Command::Simulate(a) => simulate::run(a),
         Command::Optimize(a) => run_optimize(a),
         Command::Sweep(a) => run_sweep(a),
         Command::Pareto(a) => run_pareto(a),
@@ -302,13 +286,23 @@ fn apply_overrides(
         .map_err(|e| anyhow::anyhow!("{e} (from the command-line flags)"))
 }
 
-/// Reads the cycles and maps named on the command line (or the config's `[[cycles]]`) and sets up the
-/// study with `config`.
-fn build_study(common: &CommonArgs, config: &Config) -> Result<Study> {
-    let cycles = inputs::cycles(&common.cycle, config, common.config.as_deref())?;
-    let engine = inputs::engine_map(common.engine_map.as_deref())?;
-    let motor = inputs::motor_map(common.motor_map.as_deref())?;
-    Ok(Study::with_cycles(config.clone(), engine, motor, cycles)?)
+/// Reads the cycles and maps named on the command line (or the config's `[[cycles]]` and `[maps]`)
+/// and sets up the study with `config`; also returns `config` as it goes into the results folder
+/// (the cycles and maps used, as absolute paths: [`inputs::config_for_results`]).
+fn build_study(common: &CommonArgs, config: &Config) -> Result<(Study, Config)> {
+    let specs = inputs::cycle_specs(&common.cycle, config, common.config.as_deref())?;
+    let cycles = specs
+        .iter()
+        .map(|(spec, weight)| Ok((inputs::cycle(spec)?, *weight)))
+        .collect::<Result<Vec<_>>>()?;
+    let (engine_path, motor_path) = common.map_paths(config);
+    let engine = inputs::engine_map(engine_path.as_deref())?;
+    let motor = inputs::motor_map(motor_path.as_deref())?;
+    let recorded = inputs::config_for_results(config, &specs, engine_path.as_deref(), motor_path.as_deref());
+    Ok((
+        Study::with_cycles(config.clone(), engine, motor, cycles)?,
+        recorded,
+    ))
 }
 
 /// A flag's value (or the default) checked against `[lo, hi]`.
@@ -321,107 +315,6 @@ fn in_range(name: &str, v: Option<f64>, default: f64, lo: f64, hi: f64, unit: &s
         );
     }
     Ok(v)
-}
-
-fn run_simulate(a: SimulateArgs) -> Result<Outcome> {
-    let config = a.common.load_config()?;
-    let cycle = inputs::simulate_cycle(&a.common.cycle)?;
-    let study = Study::new(
-        config.clone(),
-        inputs::engine_map(a.common.engine_map.as_deref())?,
-        inputs::motor_map(a.common.motor_map.as_deref())?,
-        cycle,
-    )?;
-    let design = Design {
-        ice_kw: in_range("ice-kw", a.ice_kw, config.design.ice_kw, 1.0, 2000.0, "kW")?,
-        em_kw: in_range("em-kw", a.em_kw, config.design.em_kw, 1.0, 2000.0, "kW")?,
-        batt_kwh: in_range(
-            "batt-kwh",
-            a.batt_kwh,
-            config.design.batt_kwh,
-            0.01,
-            1000.0,
-            "kWh",
-        )?,
-    };
-    let tau_s = in_range("tau-s", a.tau_s, config.ems.tau_s, 1e-3, 1e5, "s")?;
-    let vehicle: Vehicle = study.vehicle(design)?;
-    let ems = EmsParams { tau_s, ..config.ems };
-    let options = SimOptions {
-        record_trace: a.trace.is_some(),
-        limits: config.constraints,
-    };
-    let strategy = hevco_sim::control::StrategyConfig {
-        strategy: a.ems.parse()?,
-        ecms: hevco_sim::ecms::EcmsParams {
-            s: a.ecms_s
-                .map(|s| in_range("ecms-s", Some(s), s, 1e-3, 1e3, "(W fuel per W battery)"))
-                .transpose()?,
-            ..Default::default()
-        },
-        dp: hevco_sim::dp::DpParams {
-            n_soc: in_range(
-                "dp-soc-points",
-                Some(a.dp_soc_points as f64),
-                0.0,
-                5.0,
-                1e5,
-                "points",
-            )? as usize,
-            n_control: in_range(
-                "dp-control-points",
-                Some(a.dp_control_points as f64),
-                0.0,
-                2.0,
-                1e4,
-                "points",
-            )? as usize,
-            ..Default::default()
-        },
-    };
-    let demand = hevco_sim::vehicle::WheelDemand::new(&vehicle.config.body, study.cycle());
-    let run = hevco_sim::sim::run_controller(&vehicle, &strategy, &ems, &demand, &options)?;
-    let result = run.result;
-    let mut trace_on_stdout = false;
-    if let (Some(path), Some(trace)) = (&a.trace, &result.trace) {
-        trace_on_stdout = output::destination(path)? == output::Dest::Stdout;
-        output::write_with(path, |w| trace.write_csv(w))?;
-    }
-    let mut report = RunReport::new(
-        &vehicle,
-        tau_s,
-        &result.summary,
-        powertrain_cost(&vehicle, &config.cost),
-    );
-    report.controller = hevco::report::ControllerInfo {
-        strategy: a.ems.clone(),
-        formulation: ems.formulation.name().into(),
-        ecms_s: run.ecms_s,
-        dp_predicted_fuel_g: run.dp_predicted_fuel_g,
-    };
-    if a.json {
-        output::print(&format!("{}\n", serde_json::to_string_pretty(&report)?))?;
-        return Ok(Outcome::Ok);
-    }
-    let mut text = report.to_text();
-    match (run.ecms_s, run.dp_predicted_fuel_g) {
-        (Some(s), _) => text += &format!("\nenergy management: ECMS, equivalence factor s = {s:.4}\n"),
-        (_, Some(g)) => text += &format!(
-            "\nenergy management: dynamic programming ({} SoC × {} engine-power points), predicted {g:.2} g\n",
-            strategy.dp.n_soc, strategy.dp.n_control
-        ),
-        _ => {}
-    }
-    if trace_on_stdout {
-        // stdout carries the CSV; the summary goes beside it.
-        output::eprint(&text);
-    } else {
-        if let Some(p) = &a.trace {
-            text += &format!("\ntrace written to {}\n", p.display());
-        }
-        output::print(&text)?;
-    }
-    Ok(Outcome::Ok)
 }
 
 fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
@@ -481,7 +374,7 @@ fn run_optimize(a: OptimizeArgs) -> Result<Outcome> {
         None => a.common.load_config()?,
     };
     apply_overrides(&mut config, a.seed, a.outer_evaluations, a.inner_evaluations)?;
-    let study = build_study(&a.common, &config)?;
+    let (study, recorded) = build_study(&a.common, &config)?;
     let staging = a.run.staging(&OPTIMIZE)?;
     let checkpoint_dir = a.checkpoint.clone().or_else(|| a.resume.clone());
     if let Some(dir) = &checkpoint_dir {
@@ -529,9 +422,9 @@ fn run_optimize(a: OptimizeArgs) -> Result<Outcome> {
     })?;
     let result = pool.install(|| study.finish(&state, interrupted))?;
     bar.finish_and_clear();
-    write_study(&staging, &study, &config, &result)?;
+    write_study(&staging, &study, &recorded, &result)?;
     let dir = staging.commit()?;
-    let tables = report::tables_markdown(&result, &config.bounds);
+    let tables = study_tables(&study, &result, &config.bounds)?;
     if a.json {
         output::print(&format!(
             "{}\n",
@@ -551,6 +444,32 @@ fn run_optimize(a: OptimizeArgs) -> Result<Outcome> {
         return Ok(Outcome::NoFeasible);
     }
     Ok(Outcome::Ok)
+}
+
+/// tables.md: the paper's tables, and for ECMS the equivalence factor of the before and after designs
+/// (one more run of each: the study keeps no controller output).
+fn study_tables(study: &Study, result: &StudyResult, bounds: &hevco::config::Bounds) -> Result<String> {
+    let mut tables = report::tables_markdown(result, bounds);
+    if result.controller.strategy == hevco_sim::control::Strategy::Ecms {
+        let s_of = |p: &DesignPoint| -> Result<String> {
+            let run = hevco::simulate::simulate_design(study, p, false)?;
+            Ok(run
+                .report
+                .run
+                .controller
+                .ecms_s
+                .map_or("—".into(), |s| format!("{s:.4}")))
+        };
+        let line = format!(
+            "ECMS equivalence factor s (primary cycle): before {}, after {}.\n\n",
+            s_of(&result.before.design)?,
+            s_of(&result.after.design)?
+        );
+        if let Some(at) = tables.find("## Table 4") {
+            tables.insert_str(at, &line);
+        }
+    }
+    Ok(tables)
 }
 
 /// result.json: the study result without the bulky history (which goes to history.csv).
@@ -573,7 +492,7 @@ fn write_study(
         "result.json",
         serde_json::to_string_pretty(&result_json(result)?)?.as_bytes(),
     )?;
-    let tables = report::tables_markdown(result, &config.bounds);
+    let tables = study_tables(study, result, &config.bounds)?;
     staging.write("tables.md", tables.as_bytes())?;
     staging.write("convergence.csv", report::convergence_csv(result).as_bytes())?;
     staging.write(

@@ -351,7 +351,11 @@ fn simulate_writes_a_trace() {
         assert!(dimensionless || col.contains('_'), "column {col} carries no unit");
     }
     let rows: Vec<&str> = lines.collect();
-    assert_eq!(rows.len(), 1180);
+    // One row per cycle sample (1181 for the NEDC's 0–1180 s), starting at t = 0 with the initial SoC.
+    assert_eq!(rows.len(), 1181);
+    assert!(rows[0].starts_with("0,0.000000,0.0000,"), "{}", rows[0]);
+    assert!(rows[0].contains(",80.00000,"), "{}", rows[0]);
+    assert!(rows[1].starts_with("1,"), "{}", rows[1]);
     assert!(rows.iter().all(|r| r.split(',').count() == header.len()));
     // No temporary file left beside it.
     let names: Vec<String> = std::fs::read_dir(dir.path())
@@ -1135,7 +1139,7 @@ fn optimize_writes_a_results_folder() {
     for trace in ["trace_before.csv", "trace_after.csv"] {
         let text = std::fs::read_to_string(res.join(trace)).expect("trace");
         assert!(text.starts_with("time_s,speed_mps"), "{trace}");
-        assert_eq!(text.lines().count(), 1181, "{trace}");
+        assert_eq!(text.lines().count(), 1182, "{trace}");
     }
     let convergence = std::fs::read_to_string(res.join("convergence.csv")).expect("convergence");
     assert!(convergence.lines().count() >= 2);
@@ -1236,14 +1240,14 @@ fn sweep_writes_the_grid() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next(),
-        Some("ice_kw,batt_kwh,em_kw,tau_s,fuel_l_per_100km,fuel_l_per_100km_corrected,cost_eur,objective,feasible")
+        Some("ice_kw,batt_kwh,em_kw,tau_s,fuel_l_per_100km,fuel_l_per_100km_corrected,cost_eur,objective,feasible,broken,margin_charge_sustaining_pct,margin_soc_window_pct,margin_c_rate_per_h,margin_power_demand_kwh")
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 4);
     let mut grid: Vec<(f64, f64, f64)> = rows
         .iter()
         .map(|r| {
-            assert_eq!(r.len(), 9, "{r:?}");
+            assert_eq!(r.len(), 14, "{r:?}");
             assert!(r[8] == "true" || r[8] == "false", "{r:?}");
             let f = |i: usize| r[i].parse::<f64>().expect("a number");
             for i in 3..8 {

@@ -12,8 +12,8 @@ use tempfile::TempDir;
 
 const SMALL_STUDY: &str = "[outer]\narchive_size = 8\n[inner]\narchive_size = 4\n";
 const TRACE_HEADER: &str = "time_s,speed_mps,";
-/// NEDC: a header and 1180 steps.
-const TRACE_LINES: usize = 1181;
+/// NEDC: a header and 1181 samples (t = 0 … 1180 s).
+const TRACE_LINES: usize = 1182;
 
 fn hevco(dir: &Path) -> Command {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_hevco"));

@@ -41,6 +41,18 @@ fn floats(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<f64>> {
     Ok(out)
 }
 
+/// Refuses a NaN cost: it names the point (`ants[i]`), since a NaN would rank worst silently and can
+/// end up as the reported `f: nan`.
+fn no_nan(costs: &[f64], ants: &[Vec<f64>], what: &str) -> PyResult<()> {
+    match costs.iter().position(|c| c.is_nan()) {
+        Some(i) => Err(value_error(format!(
+            "{what}: got nan for {}; allowed: a number (a large finite value or inf for a point to avoid)",
+            ants.get(i).map_or(format!("entry {i}"), |x| format!("x = {x:?}"))
+        ))),
+        None => Ok(()),
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn params(
     archive_size: usize,
@@ -141,9 +153,10 @@ impl PyAcor {
         py.allow_threads(|| self.opt.ask())
     }
 
-    /// Tells the costs of the outstanding batch, in its order (NaN/inf rank worst).
+    /// Tells the costs of the outstanding batch, in its order (+inf ranks worst; NaN is refused).
     fn tell(&mut self, py: Python<'_>, costs: &Bound<'_, PyAny>) -> PyResult<()> {
         let costs = floats(costs, "costs")?;
+        no_nan(&costs, &[], "costs")?;
         py.allow_threads(|| self.opt.tell(&costs))
             .map_err(|e| value_error(e.to_string()))
     }
@@ -238,6 +251,7 @@ impl PyAcor {
                     }
                     costs
                 };
+            no_nan(&costs, &ants, "objective")?;
             self.opt.tell(&costs).map_err(|e| value_error(e.to_string()))?;
         }
     }

@@ -200,19 +200,29 @@ pub fn cycles(
         .collect()
 }
 
-/// The one cycle of `simulate`: the given one, else the NEDC (the configuration's mix is for studies).
-pub fn simulate_cycle(args: Vec<CycleArg>) -> Result<DriveCycle, String> {
-    if args.len() > 1 {
-        return Err(format!(
-            "cycle: got {} cycles; allowed: one cycle for `simulate` (mixes are for optimize, sweep and pareto)",
-            args.len()
-        ));
+/// The cycles of `simulate`: the given ones (one result each; a weight is refused: weights are for
+/// studies), else the configuration's `[[cycles]]` (their weights give the weighted fuel), else the NEDC.
+pub fn simulate_cycles(
+    args: Vec<CycleArg>,
+    config: &Config,
+    config_path: Option<&str>,
+) -> Result<Vec<(DriveCycle, f64)>, String> {
+    for arg in &args {
+        let weighted = match arg {
+            CycleArg::Spec(spec, Some(w)) => Some((spec.clone(), w.to_string())),
+            CycleArg::Spec(spec, None) => spec
+                .rsplit_once('@')
+                .filter(|_| !Path::new(spec).exists())
+                .map(|(name, w)| (name.to_string(), w.to_string())),
+            CycleArg::Samples(..) => None,
+        };
+        if let Some((name, w)) = weighted {
+            return Err(format!(
+                "cycle {name}@{w}: a weight (`@{w}`) is for studies (optimize, sweep, pareto), which weight a mix of cycles by distance; allowed for simulate: cycle={name:?} (several cycles give one result each)"
+            ));
+        }
     }
-    match args.into_iter().next() {
-        None => Ok(DriveCycle::nedc()),
-        Some(CycleArg::Spec(spec, _)) => cycle_spec(&spec),
-        Some(arg) => cycle_arg(arg).map(|(c, _)| c),
-    }
+    cycles(args, config, config_path)
 }
 
 /// Reads a map file into text (or `None` for the default map).

@@ -16,6 +16,7 @@
 mod acor;
 mod inputs;
 mod pool;
+mod simulate;
 mod study;
 
 use pyo3::exceptions::PyValueError;

@@ -15,17 +15,12 @@ use rayon::prelude::*;
 
 use hevco::study::{self as core, DesignPoint, Progress};
 use hevco::sweep::{self, GridRange};
-use hevco_sim::control::StrategyConfig;
-use hevco_sim::cost::powertrain_cost;
-use hevco_sim::dp::DpParams;
-use hevco_sim::ecms::EcmsParams;
-use hevco_sim::ems::{EmsParams, Mode};
-use hevco_sim::sim::run_controller;
-use hevco_sim::sim::{SimOptions, Trace};
-use hevco_sim::vehicle::{Design, WheelDemand};
+use hevco_sim::ems::Mode;
+use hevco_sim::sim::Trace;
 
 use crate::inputs::{self, ConfigSource, CycleArg, Portable, PortableCycle};
 use crate::pool::thread_pool;
+use crate::simulate::in_range;
 use crate::value_error;
 
 /// A configured co-design study (config, cycle and maps loaded and validated).
@@ -79,20 +74,10 @@ fn to_json<T: serde::Serialize>(v: &T) -> PyResult<String> {
     serde_json::to_string(v).map_err(|e| value_error(format!("cannot serialise the result: {e}")))
 }
 
-/// A design value (or the config's default) checked against `[lo, hi]`, as the CLI's flags.
-fn in_range(name: &str, v: Option<f64>, default: f64, lo: f64, hi: f64, unit: &str) -> PyResult<f64> {
-    let v = v.unwrap_or(default);
-    if !(v.is_finite() && v >= lo && v <= hi) {
-        return Err(value_error(format!(
-            "{name}: got {}; allowed: a number from {lo} to {hi} {unit}",
-            hevco_sim::error::fmt_num(v)
-        )));
-    }
-    Ok(v)
-}
-
 /// Trace columns: the CLI's CSV columns (units in the names, mode by name) and the raw SI arrays.
 fn trace_dicts<'py>(py: Python<'py>, t: &Trace) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+    // One row per cycle sample, as the CLI's CSV.
+    let t = &t.with_first_sample();
     let csv = PyDict::new(py);
     let kw = |v: &[f64]| v.iter().map(|w| w / 1e3).collect::<Vec<f64>>();
     csv.set_item("time_s", t.time_s.clone())?;
@@ -223,15 +208,34 @@ impl Study {
                     .validate()
                     .map_err(|e| value_error(format!("{e} (from the keyword arguments)")))?;
             }
-            // The CLI's order: `simulate` reads the maps, then its one cycle; studies the cycles first.
+            // The map files: the arguments, else the config's `[maps]` (relative to the config file).
+            let from_config = |key: &Option<String>| {
+                key.as_ref().map(|k| {
+                    let dir = config_path
+                        .as_deref()
+                        .map(std::path::Path::new)
+                        .and_then(std::path::Path::parent);
+                    hevco::config::MapsConfig::resolve(k, dir).display().to_string()
+                })
+            };
+            let engine_map = engine_map.or_else(|| from_config(&config.maps.engine));
+            let motor_map = motor_map.or_else(|| from_config(&config.maps.motor));
+            if let Some(path) = from_config(&config.maps.battery) {
+                let text =
+                    inputs::read_text(std::path::Path::new(&path), "battery map").map_err(value_error)?;
+                config.battery = hevco_sim::maps::battery_from_csv(&text, &path, &config.battery)
+                    .map_err(|e| value_error(e.to_string()))?;
+            }
+            // The CLI's order: `simulate` reads the maps, then its cycles; studies the cycles first.
             let (cycles, engine_text, motor_text) = if for_simulate {
                 let engine_text =
                     inputs::map_text(engine_map.as_deref(), "engine map").map_err(value_error)?;
                 inputs::engine_map(engine_text.as_ref()).map_err(value_error)?;
                 let motor_text = inputs::map_text(motor_map.as_deref(), "motor map").map_err(value_error)?;
                 inputs::motor_map(motor_text.as_ref()).map_err(value_error)?;
-                let cycle = inputs::simulate_cycle(cycles).map_err(value_error)?;
-                (vec![(cycle, 1.0)], engine_text, motor_text)
+                let cycles =
+                    inputs::simulate_cycles(cycles, &config, config_path.as_deref()).map_err(value_error)?;
+                (cycles, engine_text, motor_text)
             } else {
                 let cycles = inputs::cycles(cycles, &config, config_path.as_deref()).map_err(value_error)?;
                 let engine_text =
@@ -306,8 +310,8 @@ impl Study {
 
     /// Simulates one design with τ; returns (the `hevco simulate --json` object as JSON text, the trace
     /// columns in CSV units or None, the trace in SI units or None).
-    #[pyo3(signature = (ice_kw=None, batt_kwh=None, em_kw=None, tau_s=None, trace=false, ems="rule",
-        ecms_s=None, dp_soc_points=201, dp_control_points=51))]
+    #[pyo3(signature = (ice_kw=None, batt_kwh=None, em_kw=None, tau_s=None, trace=false, ems=None,
+        ecms_s=None, dp_soc_points=None, dp_control_points=None))]
     #[allow(clippy::type_complexity, clippy::too_many_arguments)]
     fn simulate<'py>(
         &self,
@@ -317,75 +321,42 @@ impl Study {
         em_kw: Option<f64>,
         tau_s: Option<f64>,
         trace: bool,
-        ems: &str,
+        ems: Option<&str>,
         ecms_s: Option<f64>,
-        dp_soc_points: usize,
-        dp_control_points: usize,
+        dp_soc_points: Option<usize>,
+        dp_control_points: Option<usize>,
     ) -> PyResult<(String, Option<Bound<'py, PyDict>>, Option<Bound<'py, PyDict>>)> {
-        let config = self.study.config();
-        let design = Design {
+        let mut config = self.study.config().clone();
+        let point = DesignPoint {
             ice_kw: in_range("ice_kw", ice_kw, config.design.ice_kw, 1.0, 2000.0, "kW")?,
             em_kw: in_range("em_kw", em_kw, config.design.em_kw, 1.0, 2000.0, "kW")?,
             batt_kwh: in_range("batt_kwh", batt_kwh, config.design.batt_kwh, 0.01, 1000.0, "kWh")?,
+            tau_s: in_range("tau_s", tau_s, config.ems.tau_s, 1e-3, 1e5, "s")?,
         };
-        let tau_s = in_range("tau_s", tau_s, config.ems.tau_s, 1e-3, 1e5, "s")?;
-        let strategy = StrategyConfig {
-            strategy: ems
-                .parse()
-                .map_err(|_| value_error(format!("ems: got `{ems}`; allowed: rule, ecms or dp")))?,
-            ecms: EcmsParams {
-                s: ecms_s
-                    .map(|s| in_range("ecms_s", Some(s), s, 1e-3, 1e3, "(W fuel per W battery)"))
-                    .transpose()?,
-                ..Default::default()
-            },
-            dp: DpParams {
-                n_soc: in_range(
-                    "dp_soc_points",
-                    Some(dp_soc_points as f64),
-                    0.0,
-                    5.0,
-                    1e5,
-                    "points",
-                )? as usize,
-                n_control: in_range(
-                    "dp_control_points",
-                    Some(dp_control_points as f64),
-                    0.0,
-                    2.0,
-                    1e4,
-                    "points",
-                )? as usize,
-                ..Default::default()
-            },
-        };
+        let before = config.controller;
+        crate::simulate::apply_controller_args(
+            &mut config,
+            tau_s.is_some(),
+            ems,
+            ecms_s,
+            dp_soc_points,
+            dp_control_points,
+        )?;
+        let changed = config.controller != before;
         let (report, recorded) = py.allow_threads(|| -> PyResult<_> {
-            let vehicle = self
-                .study
-                .vehicle(design)
-                .map_err(|e| value_error(e.to_string()))?;
-            let ems_params = EmsParams { tau_s, ..config.ems };
-            let options = SimOptions {
-                record_trace: trace,
-                limits: config.constraints,
+            let reconfigured;
+            let study = if changed {
+                reconfigured = self
+                    .study
+                    .reconfigured(config)
+                    .map_err(|e| value_error(e.to_string()))?;
+                &reconfigured
+            } else {
+                &self.study
             };
-            let demand = WheelDemand::new(&vehicle.config.body, self.study.cycle());
-            let run = run_controller(&vehicle, &strategy, &ems_params, &demand, &options)
+            let run = hevco::simulate::simulate_design(study, &point, trace)
                 .map_err(|e| value_error(e.to_string()))?;
-            let result = run.result;
-            let mut report = hevco::report::RunReport::new(
-                &vehicle,
-                tau_s,
-                &result.summary,
-                powertrain_cost(&vehicle, &config.cost),
-            );
-            report.controller = hevco::report::ControllerInfo {
-                strategy: ems.to_string(),
-                formulation: ems_params.formulation.name().into(),
-                ecms_s: run.ecms_s,
-                dp_predicted_fuel_g: run.dp_predicted_fuel_g,
-            };
-            Ok((to_json(&report)?, result.trace))
+            Ok((to_json(&run.report)?, run.traces.into_iter().next()))
         })?;
         match recorded {
             Some(t) => {
@@ -591,6 +562,12 @@ impl Study {
                 .map_err(|e| value_error(e.to_string()))?;
             to_json(&result)
         })
+    }
+
+    /// The sweep point of sizes `x` from their evaluation (`hevco.sweep`'s dict, as JSON text): the
+    /// broken constraints and the margins come from one more run of the design at its τ.
+    fn sweep_point(&self, py: Python<'_>, x: [f64; 3], evaluation: &Evaluation) -> PyResult<String> {
+        py.allow_threads(|| to_json(&sweep::point(&self.study, &x, &evaluation.inner)))
     }
 
     /// The grid of a sweep, in the order of `hevco sweep` (engine, then battery, then motor):

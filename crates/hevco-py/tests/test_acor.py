@@ -73,3 +73,11 @@ def test_objective_errors_propagate():
 
     with pytest.raises(RuntimeError, match="boom"):
         hevco.Acor(BOUNDS, seed=1).minimize(broken)
+
+
+def test_nan_objective_is_refused():
+    import hevco as h
+
+    opt = h.Acor([(-1.0, 1.0)], seed=1)
+    with pytest.raises(ValueError, match="nan"):
+        opt.minimize(lambda x: float("nan"))

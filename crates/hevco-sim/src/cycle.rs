@@ -9,7 +9,9 @@
 //! CSV import ([`DriveCycle::from_csv_reader`]): a header row naming the columns, then one row per
 //! sample. Accepted columns:
 //! * time: `time_s` (or FASTSim's `time_seconds`, `cycSecs`);
-//! * speed: `speed_mps` (or `speed_m_s`, FASTSim's `speed_meters_per_second`, `cycMps`) or `speed_kmh`;
+//! * speed: `speed_mps` (or `speed_m_s`, FASTSim's `speed_meters_per_second`, `cycMps`), `speed_kmh`
+//!   (`speed_kph`, …) or `speed_mph`; case, spaces and brackets are ignored (`Speed (km/h)`; see
+//!   `cycle/columns.rs`);
 //! * grade, optional: `grade_pct` (percent) or FASTSim's `grade` (a fraction, rise over run).
 //!
 //! Other columns are rejected by name (so that a mistyped column is not silently ignored). Any time step
@@ -20,6 +22,8 @@
 use std::io::Read;
 
 use crate::error::SimError;
+
+mod columns;
 
 /// Highest speed accepted in a cycle, m/s (500 km/h).
 pub const MAX_SPEED_MPS: f64 = 500.0 / 3.6;
@@ -220,33 +224,26 @@ impl DriveCycle {
                     Ok(())
                 }
             };
-            match h {
-                "time_s" | "time_seconds" | "cycSecs" => {
+            match columns::column(h) {
+                Some(columns::Column::Time) => {
                     slot_taken(time_col.is_some())?;
                     time_col = Some(idx);
                 }
-                "speed_mps" | "speed_m_s" | "speed_meters_per_second" | "cycMps" => {
+                Some(columns::Column::Speed(factor)) => {
                     slot_taken(speed_col.is_some())?;
-                    speed_col = Some((idx, 1.0));
+                    speed_col = Some((idx, factor));
                 }
-                "speed_kmh" | "speed_km_h" => {
-                    slot_taken(speed_col.is_some())?;
-                    speed_col = Some((idx, 1.0 / 3.6));
-                }
-                "grade_pct" => {
+                Some(columns::Column::Grade(factor)) => {
                     slot_taken(grade_col.is_some())?;
-                    grade_col = Some((idx, 0.01));
+                    grade_col = Some((idx, factor));
                 }
-                "grade" | "cycGrade" => {
-                    slot_taken(grade_col.is_some())?;
-                    grade_col = Some((idx, 1.0));
-                }
-                other => {
+                None => {
                     return Err(SimError::invalid(
                         format!("{name}, line 1, column {}", idx + 1),
-                        format!("unknown column `{}`", excerpt(other)),
-                        "time_s (or time_seconds), speed_mps (or speed_meters_per_second) or speed_kmh, \
-                         optional grade_pct (percent) or grade (fraction)",
+                        format!("unknown column `{}`", excerpt(h)),
+                        "time_s (or `time`, `Time [s]`), a speed in m/s, km/h or mph (speed_mps, speed_m_s, \
+                         speed_kmh, speed_kph, speed_mph, `Speed (km/h)`, …), optional grade_pct (percent) or \
+                         grade (fraction)",
                     ))
                 }
             }

@@ -246,6 +246,21 @@ pub struct Trace {
     pub trq_em_nm: Vec<f64>,
     /// Fuel rate, g/s.
     pub fuel_rate_g_s: Vec<f64>,
+    /// The state at the cycle's first sample, before the first step (time, speed, SoC); the CSV and
+    /// the Python trace start with it ([`Trace::with_first_sample`]), one row per cycle sample.
+    #[serde(default)]
+    pub start: Option<TraceStart>,
+}
+
+/// The first row of a trace: the cycle's first sample, nothing running yet.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TraceStart {
+    /// Time of the cycle's first sample, s.
+    pub time_s: f64,
+    /// Speed at that sample, m/s.
+    pub speed_mps: f64,
+    /// Initial SoC.
+    pub soc: f64,
 }
 
 impl Trace {
@@ -266,6 +281,36 @@ impl Trace {
             trq_ice_nm: Vec::with_capacity(n),
             trq_em_nm: Vec::with_capacity(n),
             fuel_rate_g_s: Vec::with_capacity(n),
+            start: None,
+        }
+    }
+
+    /// The trace as written: the first cycle sample (`start`: its time, speed and SoC, every power,
+    /// torque and rate 0, standstill, no gear) then one row per step, so one row per cycle sample. The
+    /// same trace when `start` is unknown.
+    pub fn with_first_sample(&self) -> Trace {
+        let Some(s) = self.start else {
+            return self.clone();
+        };
+        let with = |first: f64, rest: &[f64]| std::iter::once(first).chain(rest.iter().copied()).collect();
+        let with_u8 = |rest: &[u8]| std::iter::once(0).chain(rest.iter().copied()).collect();
+        Trace {
+            time_s: with(s.time_s, &self.time_s),
+            speed_mps: with(s.speed_mps, &self.speed_mps),
+            pwr_demand_w: with(0.0, &self.pwr_demand_w),
+            pwr_ice_w: with(0.0, &self.pwr_ice_w),
+            pwr_em_w: with(0.0, &self.pwr_em_w),
+            pwr_friction_w: with(0.0, &self.pwr_friction_w),
+            pwr_batt_w: with(0.0, &self.pwr_batt_w),
+            soc: with(s.soc, &self.soc),
+            c_rate: with(0.0, &self.c_rate),
+            mode: with_u8(&self.mode),
+            gear: with_u8(&self.gear),
+            spd_ice_rad_s: with(0.0, &self.spd_ice_rad_s),
+            trq_ice_nm: with(0.0, &self.trq_ice_nm),
+            trq_em_nm: with(0.0, &self.trq_em_nm),
+            fuel_rate_g_s: with(0.0, &self.fuel_rate_g_s),
+            start: None,
         }
     }
 
@@ -300,6 +345,9 @@ impl Trace {
 
     /// Writes the trace as CSV (units in the column names; mode by name).
     pub fn write_csv<W: std::io::Write>(&self, out: W) -> std::io::Result<()> {
+        if self.start.is_some() {
+            return self.with_first_sample().write_csv(out);
+        }
         let mut w = csv::Writer::from_writer(out);
         w.write_record(Self::CSV_HEADER)?;
         for i in 0..self.len() {

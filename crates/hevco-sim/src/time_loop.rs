@@ -51,7 +51,17 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
     let inv_capacity_ah = 1.0 / pt.capacity_ah;
 
     let n = demand.steps.len();
-    let mut trace = TRACE.then(|| Trace::with_capacity(n));
+    let mut trace = TRACE.then(|| {
+        let mut t = Trace::with_capacity(n);
+        // The cycle's first sample: the first step ends at time_s[0] after dt, and its mean speed is the
+        // mean of the speeds at its two ends.
+        t.start = demand.steps.first().map(|first| crate::results::TraceStart {
+            time_s: demand.time_s[0] - first.dt_s,
+            speed_mps: (2.0 * first.speed_mean_mps - first.speed_mps).max(0.0),
+            soc: ems.soc_initial,
+        });
+        t
+    });
     let mut st = crate::battery::CellState {
         soc: ems.soc_initial,
         v_cp_v: 0.0,

@@ -43,8 +43,13 @@ use hevco_sim::transmission::TransmissionParams;
 use hevco_sim::vehicle::{BodyParams, ConverterParams, Design, VehicleConfig};
 
 pub use crate::objective::{FuelBasis, ObjectiveKind};
+pub use maps::MapsConfig;
+
+mod hints;
+mod maps;
 use crate::optimizer_config::{inner_section, outer_section};
 pub use crate::optimizer_config::{BoundsMode, OptimizerConfig};
+use hints::with_hint;
 
 /// Default seed of a study.
 pub const DEFAULT_SEED: u64 = 1;
@@ -98,6 +103,8 @@ pub struct Config {
     /// Safety margins that tighten the constraints of eq. 21–23 in the study's objectives (0 = the
     /// paper's limits); margins in the reports are measured against the paper's limits.
     pub safety_margins: SafetyMargins,
+    /// Component map files (`[maps] engine`, `motor`; the `--engine-map` / `--motor-map` flags win).
+    pub maps: MapsConfig,
 }
 
 /// Safety margins on the constraints of eq. 21–23 (all ≥ 0; defaults 0).
@@ -219,6 +226,7 @@ impl Default for Config {
             controller: hevco_sim::control::StrategyConfig::default(),
             dp_reference: true,
             safety_margins: SafetyMargins::default(),
+            maps: MapsConfig::default(),
         }
     }
 }
@@ -530,58 +538,6 @@ impl Config {
         toml::to_string_pretty(self)
             .unwrap_or_else(|e| format!("# could not serialise the configuration: {e}\n"))
     }
-}
-
-/// Every key the file accepts, by section, for "did you mean" hints.
-fn known_keys() -> Vec<String> {
-    let value = toml::Value::try_from(Config::default()).ok();
-    let mut keys = Vec::new();
-    if let Some(toml::Value::Table(top)) = value {
-        for (k, v) in top {
-            keys.push(k.clone());
-            if let toml::Value::Table(section) = v {
-                keys.extend(section.keys().cloned());
-            }
-        }
-    }
-    keys
-}
-
-/// Adds "did you mean `x`?" to an unknown-field message.
-fn with_hint(err: SimError) -> SimError {
-    let SimError::Parse { location, message } = err else {
-        return err;
-    };
-    let Some(rest) = message.strip_prefix("unknown field `") else {
-        return SimError::Parse { location, message };
-    };
-    let unknown = rest.split('`').next().unwrap_or("");
-    let best = known_keys()
-        .into_iter()
-        .map(|k| (strsim_distance(unknown, &k), k))
-        .filter(|(d, k)| *d <= 2.max(k.len() / 4))
-        .min();
-    let message = match best {
-        Some((_, k)) => format!("{message}; did you mean `{k}`?"),
-        None => message,
-    };
-    SimError::Parse { location, message }
-}
-
-/// Levenshtein distance (small strings only).
-fn strsim_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + usize::from(ca != *cb))
-                .min(prev[j + 1] + 1)
-                .min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
 }
 
 #[cfg(test)]

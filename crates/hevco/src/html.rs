@@ -200,11 +200,16 @@ fn pct(v: f64) -> String {
     }
 }
 
-fn design_cell(o: &Outcome) -> String {
+fn design_cell(o: &Outcome, strategy: hevco_sim::control::Strategy) -> String {
     let d = &o.design;
+    let control = match strategy {
+        hevco_sim::control::Strategy::Rule => format!("τ = {:.2} s", d.tau_s),
+        hevco_sim::control::Strategy::Ecms => "ECMS".to_string(),
+        hevco_sim::control::Strategy::Dp => "DP".to_string(),
+    };
     format!(
-        "{:.1} kW engine · {:.2} kWh battery · {:.1} kW motor · τ = {:.2} s",
-        d.ice_kw, d.batt_kwh, d.em_kw, d.tau_s
+        "{:.1} kW engine · {:.2} kWh battery · {:.1} kW motor · {control}",
+        d.ice_kw, d.batt_kwh, d.em_kw
     )
 }
 
@@ -248,12 +253,16 @@ pub fn report_html(result: &StudyResult, tables_md: &str, svgs: &[(&str, &str)])
     out.push_str("<h1>Co-design of a parallel HEV: study report</h1>\n");
     let _ = writeln!(
         out,
-        "<p class=\"sub\">Cycle {} · objective <code>{}</code> · formulation <code>{}</code> · seed {} · \
-         nested ACO<sub>R</sub> (sizes outside, energy-management τ inside)</p>",
+        "<p class=\"sub\">Cycle {} · objective <code>{}</code> · formulation <code>{}</code> · seed {} · {}</p>",
         escape(&result.cycle),
         escape(&format!("{:?}", result.objective).to_lowercase()),
         result.formulation.name(),
-        result.seed
+        result.seed,
+        match result.controller.strategy {
+            hevco_sim::control::Strategy::Rule => "nested ACO<sub>R</sub> (sizes outside, energy-management τ inside)",
+            hevco_sim::control::Strategy::Ecms => "ACO<sub>R</sub> over the sizes, ECMS (equivalence factor found per design) as the controller",
+            hevco_sim::control::Strategy::Dp => "ACO<sub>R</sub> over the sizes, dynamic programming as the controller",
+        }
     );
     if result.interrupted {
         out.push_str(
@@ -301,8 +310,14 @@ pub fn report_html(result: &StudyResult, tables_md: &str, svgs: &[(&str, &str)])
         out,
         "<div class=\"card\"><div class=\"k\">Evaluations</div>\
          <div class=\"v\">{} designs</div>\
-         <div class=\"d\">{} inner (τ) evaluations · {} simulations</div></div>",
-        ev.outer, ev.inner, ev.simulations
+         <div class=\"d\">{} · {} simulations</div></div>",
+        ev.outer,
+        if result.controller.strategy == hevco_sim::control::Strategy::Rule {
+            format!("{} inner (τ) evaluations", ev.inner)
+        } else {
+            format!("{} controller runs", ev.inner)
+        },
+        ev.simulations
     );
     let _ = writeln!(
         out,
@@ -318,12 +333,12 @@ pub fn report_html(result: &StudyResult, tables_md: &str, svgs: &[(&str, &str)])
     let _ = writeln!(
         out,
         "<dt>Before (initial design)</dt><dd>{}</dd>",
-        escape(&design_cell(b))
+        escape(&design_cell(b, result.controller.strategy))
     );
     let _ = writeln!(
         out,
         "<dt>After (optimum)</dt><dd>{}</dd>",
-        escape(&design_cell(a))
+        escape(&design_cell(a, result.controller.strategy))
     );
     let flags = |o: &Outcome| {
         let c = &o.constraints;

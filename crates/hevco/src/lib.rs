@@ -16,5 +16,6 @@ pub mod optimizer_config;
 pub mod pareto;
 pub mod plots;
 pub mod report;
+pub mod simulate;
 pub mod study;
 pub mod sweep;

@@ -8,7 +8,9 @@
 //!
 //! Every design evaluated by any of these runs (each with its own best τ) that satisfies all constraints
 //! is a candidate; the front is the set of candidates no other candidate dominates (lower or equal cost
-//! and fuel, one strictly lower). Each run is seeded from the study seed and its index, so the front is
+//! and fuel, one strictly lower), filtered for ε-dominance: a design is dropped when a cheaper design of
+//! the front burns at most [`FUEL_EPSILON_L_PER_100KM`] more (a near-tie at a higher cost, which reads as
+//! a dominated point). Each run is seeded from the study seed and its index, so the front is
 //! reproducible.
 
 use std::ops::ControlFlow;
@@ -55,8 +57,12 @@ pub struct ParetoRun {
 pub struct ParetoResult {
     /// Seed.
     pub seed: u64,
-    /// Non-dominated feasible designs, by increasing cost.
+    /// Non-dominated feasible designs, by increasing cost, filtered for ε-dominance (each burns more
+    /// than `epsilon_fuel_l_per_100km` less than every cheaper one).
     pub front: Vec<ParetoPoint>,
+    /// The ε of the filter, L/100 km ([`FUEL_EPSILON_L_PER_100KM`]).
+    #[serde(default)]
+    pub epsilon_fuel_l_per_100km: f64,
     /// The paper's single-objective (minimum-cost) optimum.
     pub cost_optimum: ParetoPoint,
     /// The minimum-fuel design.
@@ -80,6 +86,26 @@ fn point(o: &crate::study::Outcome) -> ParetoPoint {
         fuel_l_per_100km: o.fuel_l_per_100km,
         cost_eur: o.cost_eur,
     }
+}
+
+/// The ε of the front's ε-dominance filter, L/100 km: a design must burn more than this less than every
+/// cheaper design of the front to stay on it (0.001 L/100 km ≈ 0.03 % of the NEDC figures, below what
+/// the model resolves; the CSV prints 5 decimals).
+pub const FUEL_EPSILON_L_PER_100KM: f64 = 1e-3;
+
+/// The ε-non-dominated subset of a non-dominated front sorted by cost: each kept design burns more
+/// than `epsilon` less than the previous kept one (the cheapest is always kept).
+pub fn epsilon_filtered(front: &[ParetoPoint], epsilon: f64) -> Vec<ParetoPoint> {
+    let mut out: Vec<ParetoPoint> = Vec::new();
+    for p in front {
+        if out
+            .last()
+            .is_none_or(|last| p.fuel_l_per_100km < last.fuel_l_per_100km - epsilon)
+        {
+            out.push(*p);
+        }
+    }
+    out
 }
 
 /// True when `a` dominates `b` (no worse in both, better in one).
@@ -175,8 +201,9 @@ where
             break;
         }
     }
-    let front = non_dominated(&candidates);
-    let (Some(cost_optimum), Some(fuel_optimum)) = (front.first().copied(), front.last().copied()) else {
+    let strict = non_dominated(&candidates);
+    let front = epsilon_filtered(&strict, FUEL_EPSILON_L_PER_100KM);
+    let (Some(cost_optimum), Some(fuel_optimum)) = (front.first().copied(), strict.last().copied()) else {
         return Err(SimError::invalid(
             "pareto",
             "no feasible design",
@@ -186,6 +213,7 @@ where
     Ok(ParetoResult {
         seed: base.seed,
         front,
+        epsilon_fuel_l_per_100km: FUEL_EPSILON_L_PER_100KM,
         cost_optimum,
         fuel_optimum,
         candidates,
@@ -244,5 +272,21 @@ mod tests {
         for a in &front {
             assert!(!pts.iter().any(|b| dominates(b, a)));
         }
+    }
+
+    #[test]
+    fn near_ties_at_a_higher_cost_leave_the_front() {
+        let front = non_dominated(&[
+            p(1.0, 3.5),
+            p(2.0, 3.49999),
+            p(3.0, 3.4),
+            p(4.0, 3.3995),
+            p(5.0, 3.3),
+        ]);
+        assert_eq!(front.len(), 5);
+        assert_eq!(
+            epsilon_filtered(&front, FUEL_EPSILON_L_PER_100KM),
+            vec![p(1.0, 3.5), p(3.0, 3.4), p(5.0, 3.3)]
+        );
     }
 }

@@ -14,8 +14,13 @@ use hevco_sim::vehicle::Vehicle;
 use crate::config::Bounds;
 use crate::study::{Outcome, StudyResult};
 
+mod controller;
 mod logs;
+mod paper;
+pub use controller::ControllerInfo;
 pub use logs::{convergence_csv, history_csv, inner_convergence_csv};
+use paper::controller_sentence;
+pub use paper::{is_papers_study, PaperValues};
 
 /// Cycle facts in a report.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -96,30 +101,6 @@ pub struct RunReport {
     pub controller: ControllerInfo,
 }
 
-/// Which controller ran, and what it found.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ControllerInfo {
-    /// `rule`, `ecms` or `dp`.
-    pub strategy: String,
-    /// The formulation: `paper` or `bms` (see `hevco_sim::ems::Formulation`).
-    pub formulation: String,
-    /// ECMS equivalence factor used.
-    pub ecms_s: Option<f64>,
-    /// DP's predicted optimal fuel (its own model), g.
-    pub dp_predicted_fuel_g: Option<f64>,
-}
-
-impl Default for ControllerInfo {
-    fn default() -> Self {
-        Self {
-            strategy: "rule".into(),
-            formulation: "paper".into(),
-            ecms_s: None,
-            dp_predicted_fuel_g: None,
-        }
-    }
-}
-
 impl RunReport {
     /// Assembles the report of one run.
     pub fn new(vehicle: &Vehicle, tau_s: f64, summary: &SimSummary, cost: CostBreakdown) -> Self {
@@ -179,10 +160,10 @@ impl RunReport {
         );
         let _ = writeln!(
             t,
-            "design: engine {:.1} kW ({}), motor {:.1} kW ({}), battery {:.2} kWh = {} cells, tau {:.2} s",
-            d.ice_kw, d.engine_map, d.em_kw, d.motor_map, d.batt_kwh_pack, d.n_cells, d.tau_s
+            "design: engine {:.1} kW ({}), motor {:.1} kW ({}), battery {:.2} kWh = {} cells",
+            d.ice_kw, d.engine_map, d.em_kw, d.motor_map, d.batt_kwh_pack, d.n_cells
         );
-        let _ = writeln!(t, "formulation: {}", self.controller.formulation);
+        let _ = writeln!(t, "controller: {}", self.controller.describe());
         let _ = writeln!(t);
         let _ = writeln!(
             t,
@@ -266,18 +247,6 @@ impl RunReport {
     }
 }
 
-/// The paper's values (Tables 5 and 6) printed beside ours.
-pub struct PaperValues;
-
-impl PaperValues {
-    /// Table 6 fuel before/after, L/100 km.
-    pub const FUEL: (f64, f64) = (5.1, 4.8);
-    /// Table 6 cost before/after, €.
-    pub const COST: (f64, f64) = (28_100.0, 23_200.0);
-    /// Table 5 optimal sizes (engine kW, battery kWh, motor kW).
-    pub const AFTER: (f64, f64, f64) = (75.0, 7.0, 80.0);
-}
-
 fn mark(ok: bool) -> &'static str {
     if ok {
         "✓"
@@ -298,6 +267,15 @@ pub fn tables_markdown(result: &StudyResult, bounds: &Bounds) -> String {
         result.objective,
         result.formulation.name()
     );
+    let _ = writeln!(
+        t,
+        "Controller: {}.\n",
+        controller_sentence(&result.controller, bounds)
+    );
+    let paper = is_papers_study(result, bounds);
+    if !paper {
+        let _ = writeln!(t, "The paper's columns are left out: its Tables 5–6 are for the NEDC alone, Table 5's bounds and the cost objective.\n");
+    }
     let _ = writeln!(t, "## Table 4. Control goals satisfaction\n");
     let _ = writeln!(t, "| Considered features | Before | After |");
     let _ = writeln!(t, "|---|---|---|");
@@ -368,63 +346,102 @@ pub fn tables_markdown(result: &StudyResult, bounds: &Bounds) -> String {
         t,
         "## Table 5. Component sizes before and after integrated design\n"
     );
-    let _ = writeln!(t, "| Design variable | Description | Lower bound | Upper bound | Initial value | Optimal design value | Paper's optimum |");
-    let _ = writeln!(t, "|---|---|---|---|---|---|---|");
+    let paper_col = |v: f64| if paper { format!(" {v} |") } else { String::new() };
+    let _ = writeln!(
+        t,
+        "| Design variable | Description | Lower bound | Upper bound | Initial value | Optimal design value |{}",
+        if paper { " Paper's optimum |" } else { "" }
+    );
+    let _ = writeln!(t, "|---|---|---|---|---|---|{}", if paper { "---|" } else { "" });
     let p = PaperValues::AFTER;
     let _ = writeln!(
         t,
-        "| P_ICE (kW) | ICE size | {} | {} | {:.1} | {:.1} | {} |",
-        bounds.ice_kw[0], bounds.ice_kw[1], b.design.ice_kw, a.design.ice_kw, p.0
+        "| P_ICE (kW) | ICE size | {} | {} | {:.1} | {:.1} |{}",
+        bounds.ice_kw[0],
+        bounds.ice_kw[1],
+        b.design.ice_kw,
+        a.design.ice_kw,
+        paper_col(p.0)
     );
     let _ = writeln!(
         t,
-        "| Cap_Batt (kWh) | Battery pack size | {} | {} | {:.2} | {:.2} | {} |",
-        bounds.batt_kwh[0], bounds.batt_kwh[1], b.design.batt_kwh, a.design.batt_kwh, p.1
+        "| Cap_Batt (kWh) | Battery pack size | {} | {} | {:.2} | {:.2} |{}",
+        bounds.batt_kwh[0],
+        bounds.batt_kwh[1],
+        b.design.batt_kwh,
+        a.design.batt_kwh,
+        paper_col(p.1)
     );
     let _ = writeln!(
         t,
-        "| EM (kW) | Electric motor size | {} | {} | {:.1} | {:.1} | {} |",
-        bounds.em_kw[0], bounds.em_kw[1], b.design.em_kw, a.design.em_kw, p.2
+        "| EM (kW) | Electric motor size | {} | {} | {:.1} | {:.1} |{}",
+        bounds.em_kw[0],
+        bounds.em_kw[1],
+        b.design.em_kw,
+        a.design.em_kw,
+        paper_col(p.2)
     );
-    let _ = writeln!(
-        t,
-        "| τ (s) | Low-pass-filter time constant | {} | {} | {:.2} | {:.2} | — |\n",
-        bounds.tau_s[0], bounds.tau_s[1], b.design.tau_s, a.design.tau_s
-    );
+    if result.controller.strategy == hevco_sim::control::Strategy::Rule {
+        let _ = writeln!(
+            t,
+            "| τ (s) | Low-pass-filter time constant | {} | {} | {:.2} | {:.2} |{}",
+            bounds.tau_s[0],
+            bounds.tau_s[1],
+            b.design.tau_s,
+            a.design.tau_s,
+            if paper { " — |" } else { "" }
+        );
+    }
+    let _ = writeln!(t);
     let _ = writeln!(
         t,
         "## Table 6. Fuel consumption and powertrain cost improvements\n"
     );
-    let _ = writeln!(
-        t,
-        "| Objectives | Before integrated design | After integrated design | Paper before | Paper after |"
-    );
-    let _ = writeln!(t, "|---|---|---|---|---|");
     let (pf, pc) = (PaperValues::FUEL, PaperValues::COST);
+    let cols = |before: String, after: String| {
+        if paper {
+            format!(" {before} | {after} |")
+        } else {
+            String::new()
+        }
+    };
     let _ = writeln!(
         t,
-        "| Fuel consumption (L/100 km) | {:.2} | {:.2} | {} | {} |",
-        b.fuel_l_per_100km, a.fuel_l_per_100km, pf.0, pf.1
+        "| Objectives | Before integrated design | After integrated design |{}",
+        cols("Paper before".into(), "Paper after".into())
+    );
+    let _ = writeln!(t, "|---|---|---|{}", if paper { "---|---|" } else { "" });
+    let _ = writeln!(
+        t,
+        "| Fuel consumption (L/100 km) | {:.2} | {:.2} |{}",
+        b.fuel_l_per_100km,
+        a.fuel_l_per_100km,
+        cols(pf.0.to_string(), pf.1.to_string())
     );
     let (fb, fa) = (b.fuel_l_per_100km_corrected, a.fuel_l_per_100km_corrected);
     let _ = writeln!(
         t,
-        "| Fuel, charge-corrected (L/100 km) | {fb:.2} | {fa:.2} | — | — |"
+        "| Fuel, charge-corrected (L/100 km) | {fb:.2} | {fa:.2} |{}",
+        cols("—".into(), "—".into())
     );
     let _ = writeln!(
         t,
-        "| Improvement (%) | — | {:.1} | — | 5 |",
-        result.improvement_pct.fuel
+        "| Improvement (%) | — | {:.1} |{}",
+        result.improvement_pct.fuel,
+        cols("—".into(), "5".into())
     );
     let _ = writeln!(
         t,
-        "| Powertrain cost (€) | {:.0} | {:.0} | {:.0} | {:.0} |",
-        b.cost_eur, a.cost_eur, pc.0, pc.1
+        "| Powertrain cost (€) | {:.0} | {:.0} |{}",
+        b.cost_eur,
+        a.cost_eur,
+        cols(format!("{:.0}", pc.0), format!("{:.0}", pc.1))
     );
     let _ = writeln!(
         t,
-        "| Improvement (%) | — | {:.1} | — | 17 |\n",
-        result.improvement_pct.cost
+        "| Improvement (%) | — | {:.1} |{}\n",
+        result.improvement_pct.cost,
+        cols("—".into(), "17".into())
     );
     if let Some(d) = &result.dp_reference {
         let _ = writeln!(

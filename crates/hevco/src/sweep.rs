@@ -7,7 +7,8 @@ use serde::{Deserialize, Serialize};
 
 use hevco_sim::error::SimError;
 
-use crate::study::Study;
+use crate::binding::constraint_margins;
+use crate::study::{Evaluation, Study};
 
 /// An inclusive range `start:stop:step` of one size.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -91,7 +92,7 @@ impl GridRange {
 }
 
 /// One grid point, its best τ and outcome.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SweepPoint {
     /// Engine power, kW.
     pub ice_kw: f64,
@@ -112,10 +113,28 @@ pub struct SweepPoint {
     pub objective: f64,
     /// All constraints satisfied.
     pub feasible: bool,
+    /// The constraints broken at that τ, by name, `;`-separated (`charge_sustaining`, `soc_window`,
+    /// `c_rate`, `power_demand`, the performance requirements `accel_0_100`, `top_speed_ice`,
+    /// `top_speed_hybrid`, `gradeability`, or `unbuildable`); empty when feasible.
+    #[serde(default)]
+    pub broken: String,
+    /// Margin of charge sustaining, ε₀ − |ΔSoC|, % SoC (positive = met; the smallest over the cycles;
+    /// against the paper's limits, like the tables' margins).
+    #[serde(default)]
+    pub margin_charge_sustaining_pct: f64,
+    /// Margin of the SoC window, ε − excursion, % SoC.
+    #[serde(default)]
+    pub margin_soc_window_pct: f64,
+    /// Margin of the charging C-rate, lowest C-rate − C_min, 1/h.
+    #[serde(default)]
+    pub margin_c_rate_per_h: f64,
+    /// Margin of the driving power, −(energy not delivered), kWh (0 when met).
+    #[serde(default)]
+    pub margin_power_demand_kwh: f64,
 }
 
 /// CSV header of a sweep.
-pub const SWEEP_CSV_HEADER: [&str; 9] = [
+pub const SWEEP_CSV_HEADER: [&str; 14] = [
     "ice_kw",
     "batt_kwh",
     "em_kw",
@@ -125,10 +144,89 @@ pub const SWEEP_CSV_HEADER: [&str; 9] = [
     "cost_eur",
     "objective",
     "feasible",
+    "broken",
+    "margin_charge_sustaining_pct",
+    "margin_soc_window_pct",
+    "margin_c_rate_per_h",
+    "margin_power_demand_kwh",
 ];
+
+/// The sweep point of sizes `x` from their evaluation `ev` (its inner search done): the figures of `ev`
+/// and, from one more run of the design at `ev`'s τ on every cycle, the broken constraints and the
+/// margins.
+pub fn point(study: &Study, x: &[f64; 3], ev: &Evaluation) -> SweepPoint {
+    let mut p = SweepPoint {
+        ice_kw: x[0],
+        batt_kwh: x[1],
+        em_kw: x[2],
+        tau_s: ev.design.tau_s,
+        fuel_l_per_100km: ev.fuel_l_per_100km,
+        fuel_l_per_100km_corrected: ev.fuel_l_per_100km_corrected,
+        cost_eur: ev.cost_eur,
+        objective: ev.objective,
+        feasible: ev.feasible,
+        broken: String::new(),
+        margin_charge_sustaining_pct: f64::NAN,
+        margin_soc_window_pct: f64::NAN,
+        margin_c_rate_per_h: f64::NAN,
+        margin_power_demand_kwh: f64::NAN,
+    };
+    let Ok((vehicle, mix)) = study.simulate_mix(&ev.design) else {
+        p.broken = "unbuildable".into();
+        return p;
+    };
+    let mut broken: Vec<String> = Vec::new();
+    let mut margins = [f64::INFINITY; 4];
+    for summary in &mix.summaries {
+        for (k, m) in constraint_margins(summary, &study.config().constraints)
+            .iter()
+            .enumerate()
+        {
+            margins[k] = margins[k].min(m.margin);
+        }
+        let c = &summary.constraints;
+        for (id, ok) in [
+            ("charge_sustaining", c.charge_sustaining.ok),
+            ("soc_window", c.soc_window.ok),
+            ("c_rate", c.c_rate.ok),
+            ("power_demand", c.power_demand_met.ok),
+        ] {
+            if !ok && !broken.iter().any(|b| b == id) {
+                broken.push(id.to_string());
+            }
+        }
+    }
+    let perf = study.performance(&vehicle);
+    broken.extend(
+        study
+            .performance_violations(&perf)
+            .into_iter()
+            .map(|(id, _)| id.to_string()),
+    );
+    p.broken = broken.join(";");
+    [
+        p.margin_charge_sustaining_pct,
+        p.margin_soc_window_pct,
+        p.margin_c_rate_per_h,
+        p.margin_power_demand_kwh,
+    ] = margins;
+    p
+}
 
 /// Evaluates every point of the grid (engine × battery × motor), in parallel, in grid order.
 pub fn sweep(study: &Study, ice_kw: &GridRange, batt_kwh: &GridRange, em_kw: &GridRange) -> Vec<SweepPoint> {
+    sweep_observed(study, ice_kw, batt_kwh, em_kw, |_| {})
+}
+
+/// The same, calling `progress` with each grid point's index when it is done (from the worker threads,
+/// in any order): the CLI's progress bar.
+pub fn sweep_observed(
+    study: &Study,
+    ice_kw: &GridRange,
+    batt_kwh: &GridRange,
+    em_kw: &GridRange,
+    progress: impl Fn(usize) + Sync,
+) -> Vec<SweepPoint> {
     let mut grid = Vec::new();
     for i in ice_kw.values() {
         for b in batt_kwh.values() {
@@ -140,18 +238,9 @@ pub fn sweep(study: &Study, ice_kw: &GridRange, batt_kwh: &GridRange, em_kw: &Gr
     grid.par_iter()
         .enumerate()
         .map(|(idx, x)| {
-            let ev = study.evaluate(idx, x);
-            SweepPoint {
-                ice_kw: x[0],
-                batt_kwh: x[1],
-                em_kw: x[2],
-                tau_s: ev.design.tau_s,
-                fuel_l_per_100km: ev.fuel_l_per_100km,
-                fuel_l_per_100km_corrected: ev.fuel_l_per_100km_corrected,
-                cost_eur: ev.cost_eur,
-                objective: ev.objective,
-                feasible: ev.feasible,
-            }
+            let p = point(study, x, &study.evaluate(idx, x));
+            progress(idx);
+            p
         })
         .collect()
 }
@@ -162,7 +251,7 @@ pub fn sweep_csv(points: &[SweepPoint]) -> String {
     out.push('\n');
     for p in points {
         out.push_str(&format!(
-            "{},{},{},{:.4},{:.5},{:.5},{:.2},{:.2},{}\n",
+            "{},{},{},{:.4},{:.5},{:.5},{:.2},{:.2},{},{},{:.4},{:.4},{:.4},{:.4}\n",
             p.ice_kw,
             p.batt_kwh,
             p.em_kw,
@@ -171,7 +260,12 @@ pub fn sweep_csv(points: &[SweepPoint]) -> String {
             p.fuel_l_per_100km_corrected,
             p.cost_eur,
             p.objective,
-            p.feasible
+            p.feasible,
+            p.broken,
+            p.margin_charge_sustaining_pct,
+            p.margin_soc_window_pct,
+            p.margin_c_rate_per_h,
+            p.margin_power_demand_kwh
         ));
     }
     out

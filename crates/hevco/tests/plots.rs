@@ -256,6 +256,15 @@ fn grid() -> Vec<SweepPoint> {
                     objective: 100.0 * ice + 400.0 * batt + 30.0 * em,
                     // The smallest engine cannot follow the cycle.
                     feasible: ice > 30.0,
+                    broken: if ice > 30.0 {
+                        String::new()
+                    } else {
+                        "power_demand".into()
+                    },
+                    margin_charge_sustaining_pct: 0.1,
+                    margin_soc_window_pct: 1.0,
+                    margin_c_rate_per_h: 0.5,
+                    margin_power_demand_kwh: if ice > 30.0 { 0.0 } else { -0.1 },
                 });
             }
         }

@@ -326,13 +326,15 @@ class Study:
         self,
         design: Optional[Mapping[str, float]] = None,
         trace: bool = False,
-        ems: str = "rule",
+        ems: Optional[str] = None,
         ecms_s: Optional[float] = None,
-        dp_soc_points: int = 201,
-        dp_control_points: int = 51,
+        dp_soc_points: Optional[int] = None,
+        dp_control_points: Optional[int] = None,
     ) -> SimResult:
         """Simulates one design (keys of :data:`DESIGN_KEYS`; missing keys = the config's design
-        and initial τ) over the study's (first) cycle with the controller ``ems``: ``"rule"``
+        and initial τ) over every cycle of the study (one result each under ``summary["mix"]``,
+        and the study's weighted fuel), with its mass model and performance requirements, and the
+        controller ``ems`` (default the config's ``[controller]``): ``"rule"``
         (the paper's rules, low-pass filter τ), ``"ecms"`` (equivalence factor ``ecms_s``, found
         for charge sustaining when ``None``) or ``"dp"`` (dynamic programming on a
         ``dp_soc_points`` × ``dp_control_points`` grid: the design's fuel lower bound)."""
@@ -424,19 +426,22 @@ def simulate(
     engine_map: Optional[PathLike] = None,
     motor_map: Optional[PathLike] = None,
     trace: bool = False,
-    ems: str = "rule",
+    ems: Optional[str] = None,
     ecms_s: Optional[float] = None,
-    dp_soc_points: int = 201,
-    dp_control_points: int = 51,
+    dp_soc_points: Optional[int] = None,
+    dp_control_points: Optional[int] = None,
     cycle_name: str = "custom",
 ) -> SimResult:
     """Simulates one design over a drive cycle, like ``hevco simulate --json``.
 
     ``design`` is a dict with any of ``ice_kw``, ``batt_kwh``, ``em_kw``, ``tau_s`` (missing keys:
     the config's design, by default the paper's "before" design 84 kW / 9 kWh / 97 kW, and its
-    initial τ = 20 s). ``cycle`` is one cycle (default the NEDC; a config's mix is for studies).
-    ``ems`` chooses the controller as ``--ems`` does: ``"rule"``, ``"ecms"`` (``ecms_s``) or
-    ``"dp"`` (``dp_soc_points``, ``dp_control_points``). ``result.summary`` has the same keys and
+    initial τ = 20 s). ``cycle`` is one cycle or several (one result each; weights are for
+    studies); by default the config's ``[[cycles]]``, else the NEDC. The config's mass model,
+    controller and performance requirements apply, as in ``hevco simulate``. ``ems`` chooses the
+    controller as ``--ems`` does (default the config's): ``"rule"``, ``"ecms"`` (``ecms_s``) or
+    ``"dp"`` (``dp_soc_points``, ``dp_control_points``); an argument of another controller is
+    refused. ``result.summary`` has the same keys and
     values as the CLI's JSON; ``result.trace`` (with ``trace=True``) converts with
     ``.to_pandas()`` / ``.to_numpy()``.
 

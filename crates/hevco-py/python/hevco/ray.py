@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import contextlib
 import hashlib
+import json
 import math
 import os
 import re
@@ -293,19 +294,5 @@ def sweep(
     key, box = _put_study(study)
     options = {"max_retries": max_retries, "retry_exceptions": True}
     evaluations = _run_chunks(key, box, _split(0, grid, chunk_size), options, resubmits, None)
-    points = []
-    for x, e in zip(grid, evaluations):
-        points.append(
-            {
-                "ice_kw": x[0],
-                "batt_kwh": x[1],
-                "em_kw": x[2],
-                "tau_s": e.design["tau_s"],
-                "fuel_l_per_100km": e.fuel_l_per_100km,
-                "fuel_l_per_100km_corrected": e.fuel_l_per_100km_corrected,
-                "cost_eur": e.cost_eur,
-                "objective": e.objective,
-                "feasible": e.feasible,
-            }
-        )
-    return points
+    # the broken constraints and margins: one more run per point, here (as hevco.sweep does)
+    return [json.loads(study._core.sweep_point(list(x), e)) for x, e in zip(grid, evaluations)]

@@ -113,9 +113,11 @@ use crate::engine::EngineMap;
 use crate::error::SimError;
 use crate::motor::MotorMap;
 
+mod battery;
 mod io;
 mod model;
 
+pub use battery::{battery_from_csv, BATTERY_TABLE_TEMPERATURE_C, RINT_POLARISATION};
 pub use io::{ENGINE_FORMAT, MOTOR_FORMAT};
 
 /// The default engine map: the Willans model of the module docs, sized like the paper's 41 kW engine.

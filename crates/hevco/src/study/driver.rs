@@ -197,6 +197,7 @@ impl Study {
             evaluations,
             objective: self.config.objective.kind,
             formulation: self.config.ems.formulation,
+            controller: self.config.controller,
             cycle: self
                 .cycles
                 .iter()

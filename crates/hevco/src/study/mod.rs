@@ -322,7 +322,8 @@ impl Study {
             objective: self.outer_objective(cost.total, &mix, &perf),
             mass_kg: vehicle.config.body.mass_kg,
             performance: perf,
-            performance_ok: perf_ok,
+            performance_ok: self.config.performance.enabled.then_some(perf_ok),
+            performance_required: self.config.performance.enabled,
             per_cycle,
             summary: mix.summaries[0].clone(),
         })

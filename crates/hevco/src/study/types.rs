@@ -81,8 +81,11 @@ pub struct Outcome {
     pub mass_kg: f64,
     /// Quasi-static performance figures.
     pub performance: Performance,
-    /// The performance requirements are met (true when they are off).
-    pub performance_ok: bool,
+    /// The performance requirements are met: `None` (JSON `null`) when they are not required.
+    pub performance_ok: Option<bool>,
+    /// True when the performance requirements are constraints (`[performance] enabled = true`).
+    #[serde(default)]
+    pub performance_required: bool,
     /// Figures per cycle (one entry unless the study mixes cycles).
     pub per_cycle: Vec<CycleOutcome>,
     /// Full run summary on the primary cycle.
@@ -192,6 +195,9 @@ pub struct StudyResult {
     pub objective: ObjectiveKind,
     /// The formulation the study ran under.
     pub formulation: hevco_sim::ems::Formulation,
+    /// The study's energy-management controller and its settings (`[controller]`).
+    #[serde(default)]
+    pub controller: hevco_sim::control::StrategyConfig,
     /// Cycle name.
     pub cycle: String,
     /// The initial design with the initial τ.

@@ -1,0 +1,279 @@
+//! `hevco simulate`: one design over the configuration's cycles (or the ones given), as its study would
+//! run it (mass model, controller, limits, performance requirements: `hevco::simulate`), or the
+//! replay of a study's design (`--from results/result.json --which before|after`).
+//!
+//! Flags that do not apply to the chosen controller are refused: `--tau-s` is the rules' τ,
+//! `--ecms-s` ECMS's equivalence factor, `--dp-*` DP's grid.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::Args;
+
+use hevco::config::Config;
+use hevco::study::{DesignPoint, Study};
+use hevco_sim::control::Strategy;
+
+use crate::{in_range, inputs, output, CommonArgs, Outcome};
+
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub common: CommonArgs,
+    /// Engine power, kW (default: the config's design, 84).
+    #[arg(long, allow_negative_numbers = true)]
+    ice_kw: Option<f64>,
+    /// Battery energy, kWh (default 9).
+    #[arg(long, allow_negative_numbers = true)]
+    batt_kwh: Option<f64>,
+    /// Motor power, kW (default 97).
+    #[arg(long, allow_negative_numbers = true)]
+    em_kw: Option<f64>,
+    /// Low-pass-filter time constant τ of the rules, s (default: the config's `[ems] tau_s`, 20).
+    /// Refused for ECMS and DP, which have no τ.
+    #[arg(long, allow_negative_numbers = true)]
+    tau_s: Option<f64>,
+    /// Energy management (default: the config's `[controller] strategy`, else `rule`): `rule` (the
+    /// paper's rules with the low-pass filter, τ = --tau-s), `ecms` (equivalent-consumption
+    /// minimisation, its equivalence factor found for charge sustaining unless --ecms-s), `dp` (the
+    /// global optimum by dynamic programming: the fuel lower bound of the design).
+    /// Example: `hevco simulate --ems dp --dp-soc-points 401`.
+    #[arg(long, value_parser = ["rule", "ecms", "dp"])]
+    ems: Option<String>,
+    /// DP: SoC grid points over the window of eq. 22 (default: `[controller.dp] n_soc`, 201).
+    #[arg(long)]
+    dp_soc_points: Option<usize>,
+    /// DP: engine-power points per step, from 0 to the engine's maximum at that speed (default 51).
+    #[arg(long)]
+    dp_control_points: Option<usize>,
+    /// ECMS equivalence factor s, W of fuel power per W of battery power (default: found by bisection
+    /// so that the run is charge-sustaining).
+    #[arg(long, allow_negative_numbers = true)]
+    ecms_s: Option<f64>,
+    /// Replay a study's design: its results folder's result.json (the config.toml beside it gives the
+    /// configuration, cycles, maps and controller). The fuel equals the study's.
+    #[arg(long, value_name = "RESULT.json", conflicts_with_all = [
+        "config", "cycle", "formulation", "engine_map", "motor_map", "battery_map", "ice_kw", "batt_kwh",
+        "em_kw", "tau_s", "ems", "dp_soc_points", "dp_control_points", "ecms_s"])]
+    from: Option<PathBuf>,
+    /// With --from: the study's initial design (`before`) or its optimum (`after`, default).
+    #[arg(long, value_parser = ["before", "after"], requires = "from")]
+    which: Option<String>,
+    /// Write the per-step trace to this CSV file (`-`: standard output; the summary then goes to stderr
+    /// unless --json). A symlink is followed, a FIFO or device written directly. With several cycles,
+    /// the trace of the first.
+    #[arg(long, value_name = "FILE.csv")]
+    trace: Option<PathBuf>,
+    /// Print one JSON object on stdout instead of the table.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Where the value of a setting came from, for messages.
+fn source(flag: bool) -> &'static str {
+    if flag {
+        "--ems"
+    } else {
+        "the config's [controller] strategy"
+    }
+}
+
+/// The controller of the run: the config's `[controller]` with the flags applied; a flag that does
+/// not belong to the chosen controller is an error.
+fn apply_controller_flags(a: &SimulateArgs, config: &mut Config) -> Result<()> {
+    let c = &mut config.controller;
+    if let Some(e) = &a.ems {
+        c.strategy = e.parse()?;
+    }
+    let (name, from) = (c.strategy.name(), source(a.ems.is_some()));
+    let refuse = |flag: &str, belongs: &str| {
+        anyhow::anyhow!(
+            "{flag}: applies to {belongs} only, and the controller is `{name}` (from {from}); allowed: drop {flag}, or choose that controller with --ems"
+        )
+    };
+    if a.tau_s.is_some() && c.strategy != Strategy::Rule {
+        return Err(refuse(
+            "--tau-s",
+            "the rule-based controller (`--ems rule`, the τ of its low-pass filter)",
+        ));
+    }
+    if a.ecms_s.is_some() && c.strategy != Strategy::Ecms {
+        return Err(refuse("--ecms-s", "ECMS (`--ems ecms`, its equivalence factor)"));
+    }
+    for (flag, given) in [
+        ("--dp-soc-points", a.dp_soc_points.is_some()),
+        ("--dp-control-points", a.dp_control_points.is_some()),
+    ] {
+        if given && c.strategy != Strategy::Dp {
+            return Err(refuse(flag, "DP (`--ems dp`, its grid)"));
+        }
+    }
+    if let Some(s) = a.ecms_s {
+        c.ecms.s = Some(in_range(
+            "ecms-s",
+            Some(s),
+            s,
+            1e-3,
+            1e3,
+            "(W fuel per W battery)",
+        )?);
+    }
+    if let Some(n) = a.dp_soc_points {
+        c.dp.n_soc = in_range("dp-soc-points", Some(n as f64), 0.0, 5.0, 1e5, "points")? as usize;
+    }
+    if let Some(n) = a.dp_control_points {
+        c.dp.n_control = in_range("dp-control-points", Some(n as f64), 0.0, 2.0, 1e4, "points")? as usize;
+    }
+    Ok(())
+}
+
+/// `simulate`'s cycles: the `--cycle` names or files (one result each; a `@WEIGHT` is refused: weights
+/// are for studies), else the configuration's `[[cycles]]` (their weights give the weighted fuel, as in
+/// the study), else the NEDC.
+fn simulate_cycles(common: &CommonArgs, config: &Config) -> Result<Vec<(hevco_sim::cycle::DriveCycle, f64)>> {
+    for spec in &common.cycle {
+        if let Some((name, w)) = spec.rsplit_once('@') {
+            if !Path::new(spec).exists() {
+                anyhow::bail!(
+                    "--cycle {spec}: a weight (`@{w}`) is for studies (optimize, sweep, pareto), which weight a mix of cycles by distance; allowed for simulate: --cycle {name} (several --cycle give one result each)"
+                );
+            }
+        }
+    }
+    inputs::cycles(&common.cycle, config, common.config.as_deref())
+}
+
+type Maps = (
+    std::sync::Arc<hevco_sim::engine::EngineMap>,
+    std::sync::Arc<hevco_sim::motor::MotorMap>,
+);
+
+/// The engine and motor maps: the flags, else the config's `[maps]`, else the defaults.
+fn maps(common: &CommonArgs, config: &Config) -> Result<Maps> {
+    let (engine, motor) = common.map_paths(config);
+    Ok((
+        inputs::engine_map(engine.as_deref())?,
+        inputs::motor_map(motor.as_deref())?,
+    ))
+}
+
+pub fn run(a: SimulateArgs) -> Result<Outcome> {
+    let (study, point, replayed) = match &a.from {
+        Some(path) => {
+            let (study, point, recorded) = replay(path, a.which.as_deref().unwrap_or("after"))?;
+            (study, point, Some(recorded))
+        }
+        None => {
+            let mut config = a.common.load_config()?;
+            apply_controller_flags(&a, &mut config)?;
+            let cycles = simulate_cycles(&a.common, &config)?;
+            let (engine, motor) = maps(&a.common, &config)?;
+            let study = Study::with_cycles(config.clone(), engine, motor, cycles)?;
+            let point = DesignPoint {
+                ice_kw: in_range("ice-kw", a.ice_kw, config.design.ice_kw, 1.0, 2000.0, "kW")?,
+                em_kw: in_range("em-kw", a.em_kw, config.design.em_kw, 1.0, 2000.0, "kW")?,
+                batt_kwh: in_range(
+                    "batt-kwh",
+                    a.batt_kwh,
+                    config.design.batt_kwh,
+                    0.01,
+                    1000.0,
+                    "kWh",
+                )?,
+                tau_s: in_range("tau-s", a.tau_s, config.ems.tau_s, 1e-3, 1e5, "s")?,
+            };
+            (study, point, None)
+        }
+    };
+    let run = hevco::simulate::simulate_design(&study, &point, a.trace.is_some())?;
+    let mut trace_on_stdout = false;
+    if let (Some(path), Some(trace)) = (&a.trace, run.traces.first()) {
+        trace_on_stdout = output::destination(path)? == output::Dest::Stdout;
+        output::write_with(path, |w| trace.write_csv(w))?;
+    }
+    if a.json {
+        output::print(&format!("{}\n", serde_json::to_string_pretty(&run.report)?))?;
+        return Ok(Outcome::Ok);
+    }
+    let mut text = run.report.to_text();
+    if let Some((which, recorded_fuel)) = &replayed {
+        let fuel = run
+            .report
+            .mix
+            .as_ref()
+            .map_or(run.report.run.fuel_l_per_100km, |m| m.fuel_l_per_100km);
+        text += &format!(
+            "\nreplayed the study's {which} design: fuel {fuel:.6} L/100 km, the study recorded {recorded_fuel:.6} ({})\n",
+            if fuel == *recorded_fuel { "identical".to_string() } else { format!("differs by {:.3e}", fuel - recorded_fuel) }
+        );
+    }
+    if trace_on_stdout {
+        // stdout carries the CSV; the summary goes beside it.
+        output::eprint(&text);
+    } else {
+        if let Some(p) = &a.trace {
+            text += &format!("\ntrace written to {}\n", p.display());
+        }
+        output::print(&text)?;
+    }
+    Ok(Outcome::Ok)
+}
+
+/// The study and design point of `--from RESULT.json --which before|after`, and the fuel the study
+/// recorded for it.
+fn replay(path: &Path, which: &str) -> Result<(Study, DesignPoint, (String, f64))> {
+    let text = inputs::read_text(path, "study result")?;
+    let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
+        anyhow::anyhow!(
+            "{}, line {}: not a study result ({e}); allowed: the result.json of a results folder written by `hevco optimize`",
+            path.display(),
+            e.line()
+        )
+    })?;
+    let not_result = |what: &str| {
+        anyhow::anyhow!(
+            "{}: {what}; allowed: the result.json of a results folder written by `hevco optimize`",
+            path.display()
+        )
+    };
+    let outcome = value
+        .get(which)
+        .ok_or_else(|| not_result(&format!("no `{which}` design")))?;
+    let point: DesignPoint = outcome
+        .get("design")
+        .and_then(|d| serde_json::from_value(d.clone()).ok())
+        .ok_or_else(|| not_result(&format!("`{which}.design` is not a design point")))?;
+    let recorded = outcome
+        .get("fuel_l_per_100km")
+        .and_then(serde_json::Value::as_f64)
+        .ok_or_else(|| not_result(&format!("no `{which}.fuel_l_per_100km`")))?;
+    let config_path = path.parent().unwrap_or(Path::new("")).join("config.toml");
+    let common = CommonArgs {
+        config: Some(config_path.clone()),
+        cycle: Vec::new(),
+        formulation: None,
+        engine_map: None,
+        motor_map: None,
+        battery_map: None,
+    };
+    let config = common
+        .load_config()
+        .context("--from: the study's configuration beside its result")?;
+    let cycles = inputs::cycles(&[], &config, Some(&config_path))?;
+    // A results folder written before config.toml recorded the cycles: its cycle names must match.
+    if let Some(recorded) = outcome.get("per_cycle").and_then(serde_json::Value::as_array) {
+        let names: Vec<&str> = recorded.iter().filter_map(|c| c.get("cycle")?.as_str()).collect();
+        let ours: Vec<&str> = cycles.iter().map(|(c, _)| c.name.as_str()).collect();
+        if names != ours {
+            anyhow::bail!(
+                "{}: the study ran on {} but its config.toml gives {}; allowed: a results folder whose config.toml lists the study's [[cycles]] (written by this version of hevco optimize)",
+                path.display(),
+                names.join(" + "),
+                ours.join(" + ")
+            );
+        }
+    }
+    let (engine, motor) = maps(&common, &config)?;
+    let study = Study::with_cycles(config, engine, motor, cycles)?;
+    Ok((study, point, (which.to_string(), recorded)))
+}

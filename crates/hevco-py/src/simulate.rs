@@ -1,0 +1,93 @@
+//! `Study.simulate`'s controller arguments, checked as `hevco simulate` checks its flags: the config's
+//! `[controller]` with `ems`, `ecms_s`, `dp_*` applied; an argument of another controller (`tau_s` for
+//! ECMS or DP, `ecms_s` for the rules, …) is refused with one line.
+
+use pyo3::prelude::*;
+
+use hevco::config::Config;
+use hevco_sim::control::Strategy;
+
+use crate::value_error;
+
+/// Applies the controller arguments to `config.controller` (see the module docs).
+pub fn apply_controller_args(
+    config: &mut Config,
+    tau_given: bool,
+    ems: Option<&str>,
+    ecms_s: Option<f64>,
+    dp_soc_points: Option<usize>,
+    dp_control_points: Option<usize>,
+) -> PyResult<()> {
+    let c = &mut config.controller;
+    if let Some(e) = ems {
+        c.strategy = e
+            .parse()
+            .map_err(|_| value_error(format!("ems: got `{e}`; allowed: rule, ecms or dp")))?;
+    }
+    let (name, from) = (
+        c.strategy.name(),
+        if ems.is_some() {
+            "ems"
+        } else {
+            "the config's [controller] strategy"
+        },
+    );
+    let refuse = |arg: &str, belongs: &str| {
+        value_error(format!(
+            "{arg}: applies to {belongs} only, and the controller is `{name}` (from {from}); allowed: drop {arg}, or choose that controller with ems"
+        ))
+    };
+    if tau_given && c.strategy != Strategy::Rule {
+        return Err(refuse(
+            "tau_s",
+            "the rule-based controller (`ems=\"rule\"`, the τ of its low-pass filter)",
+        ));
+    }
+    if ecms_s.is_some() && c.strategy != Strategy::Ecms {
+        return Err(refuse("ecms_s", "ECMS (`ems=\"ecms\"`, its equivalence factor)"));
+    }
+    for (arg, given) in [
+        ("dp_soc_points", dp_soc_points.is_some()),
+        ("dp_control_points", dp_control_points.is_some()),
+    ] {
+        if given && c.strategy != Strategy::Dp {
+            return Err(refuse(arg, "DP (`ems=\"dp\"`, its grid)"));
+        }
+    }
+    if let Some(s) = ecms_s {
+        c.ecms.s = Some(in_range(
+            "ecms_s",
+            Some(s),
+            s,
+            1e-3,
+            1e3,
+            "(W fuel per W battery)",
+        )?);
+    }
+    if let Some(n) = dp_soc_points {
+        c.dp.n_soc = in_range("dp_soc_points", Some(n as f64), 0.0, 5.0, 1e5, "points")? as usize;
+    }
+    if let Some(n) = dp_control_points {
+        c.dp.n_control = in_range("dp_control_points", Some(n as f64), 0.0, 2.0, 1e4, "points")? as usize;
+    }
+    Ok(())
+}
+
+/// A design value (or the config's default) checked against `[lo, hi]`, as the CLI's flags.
+pub(crate) fn in_range(
+    name: &str,
+    v: Option<f64>,
+    default: f64,
+    lo: f64,
+    hi: f64,
+    unit: &str,
+) -> PyResult<f64> {
+    let v = v.unwrap_or(default);
+    if !(v.is_finite() && v >= lo && v <= hi) {
+        return Err(value_error(format!(
+            "{name}: got {}; allowed: a number from {lo} to {hi} {unit}",
+            hevco_sim::error::fmt_num(v)
+        )));
+    }
+    Ok(v)
+}

@@ -1,0 +1,94 @@
+//! "Did you mean" hints for unknown keys of the study file: the closest key of the same section
+//! (`smax` → `s_max` in `[controller.ecms]`), else the section a misplaced key belongs to (a top-level
+//! `ice_kw = 50` → `[design]` or `[bounds]`).
+
+use hevco_sim::error::SimError;
+
+use super::Config;
+
+/// Every key of the default configuration with its section (`""` for the top level, `controller.ecms`
+/// for nested sections).
+fn known_keys() -> Vec<(String, String)> {
+    fn walk(table: &toml::Table, section: &str, out: &mut Vec<(String, String)>) {
+        for (k, v) in table {
+            out.push((section.to_string(), k.clone()));
+            if let toml::Value::Table(t) = v {
+                let sub = if section.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{section}.{k}")
+                };
+                walk(t, &sub, out);
+            }
+        }
+    }
+    let mut keys = Vec::new();
+    if let Ok(toml::Value::Table(top)) = toml::Value::try_from(Config::default()) {
+        walk(&top, "", &mut keys);
+    }
+    keys
+}
+
+/// The names of serde's "expected one of `a`, `b`" (or "expected `a`") list in `message`.
+fn expected_names(message: &str) -> Vec<&str> {
+    let Some((_, list)) = message.split_once("expected ") else {
+        return Vec::new();
+    };
+    list.split('`').skip(1).step_by(2).collect()
+}
+
+/// Adds "did you mean `x`?" (same section) or "`x` belongs in `[section]`" to an unknown-field message.
+pub(super) fn with_hint(err: SimError) -> SimError {
+    let SimError::Parse { location, message } = err else {
+        return err;
+    };
+    let Some(rest) = message.strip_prefix("unknown field `") else {
+        return SimError::Parse { location, message };
+    };
+    let unknown = rest.split('`').next().unwrap_or("").to_string();
+    let close = |k: &str| strsim_distance(&unknown, k) <= 2.max(k.len() / 4);
+    let same_section = expected_names(&message)
+        .into_iter()
+        .filter(|k| close(k))
+        .min_by_key(|k| strsim_distance(&unknown, k))
+        .map(str::to_string);
+    let hint = match same_section {
+        Some(k) => Some(format!("did you mean `{k}`?")),
+        None => {
+            let mut sections: Vec<String> = known_keys()
+                .into_iter()
+                .filter(|(section, k)| !section.is_empty() && *k == unknown)
+                .map(|(section, _)| format!("`[{section}]`"))
+                .collect();
+            sections.dedup();
+            (!sections.is_empty()).then(|| {
+                format!(
+                    "`{unknown}` is a key of {}: put it below that section's header (e.g. `[{}]` then `{unknown} = …`)",
+                    sections.join(" or "),
+                    sections[0].trim_matches(|c| c == '`' || c == '[' || c == ']')
+                )
+            })
+        }
+    };
+    let message = match hint {
+        Some(h) => format!("{message}; {h}"),
+        None => message,
+    };
+    SimError::Parse { location, message }
+}
+
+/// Levenshtein distance (small strings only).
+fn strsim_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            cur[j + 1] = (prev[j] + usize::from(ca != *cb))
+                .min(prev[j + 1] + 1)
+                .min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}

@@ -1,0 +1,51 @@
+//! What the tables say about the paper: its Tables 5–6 numbers, shown only when the study is the
+//! paper's (NEDC alone, Table 5's bounds, the cost objective), and the study's controller in words.
+
+use crate::config::Bounds;
+use crate::study::StudyResult;
+
+/// The paper's values (Tables 5 and 6) printed beside ours.
+pub struct PaperValues;
+
+impl PaperValues {
+    /// Table 6 fuel before/after, L/100 km.
+    pub const FUEL: (f64, f64) = (5.1, 4.8);
+    /// Table 6 cost before/after, €.
+    pub const COST: (f64, f64) = (28_100.0, 23_200.0);
+    /// Table 5 optimal sizes (engine kW, battery kWh, motor kW).
+    pub const AFTER: (f64, f64, f64) = (75.0, 7.0, 80.0);
+}
+
+/// True when `result` is the paper's study: the NEDC alone, Table 5's bounds and the cost objective
+/// (the only case in which the paper's Tables 5–6 numbers are comparable).
+pub fn is_papers_study(result: &StudyResult, bounds: &Bounds) -> bool {
+    let table5 = Bounds::default();
+    result.cycle == "NEDC"
+        && result.after.per_cycle.len() == 1
+        && bounds.ice_kw == table5.ice_kw
+        && bounds.batt_kwh == table5.batt_kwh
+        && bounds.em_kw == table5.em_kw
+        && result.objective == crate::config::ObjectiveKind::Cost
+}
+
+/// The study's controller and its parameters, in words.
+pub(super) fn controller_sentence(c: &hevco_sim::control::StrategyConfig, bounds: &Bounds) -> String {
+    use hevco_sim::control::Strategy;
+    match c.strategy {
+        Strategy::Rule => format!(
+            "the paper's rules with the low-pass filter of eq. 13, its τ searched by the inner ACO_R in [{}, {}] s",
+            bounds.tau_s[0], bounds.tau_s[1]
+        ),
+        Strategy::Ecms => match c.ecms.s {
+            Some(s) => format!("ECMS with the equivalence factor s = {s} (given; no inner search)"),
+            None => format!(
+                "ECMS, its equivalence factor s found for each design by bisection in [{}, {}] for charge sustaining (no inner search; τ unused)",
+                c.ecms.s_min, c.ecms.s_max
+            ),
+        },
+        Strategy::Dp => format!(
+            "dynamic programming ({} SoC × {} engine-power points), the fuel optimum of each design (no inner search; τ unused)",
+            c.dp.n_soc, c.dp.n_control
+        ),
+    }
+}

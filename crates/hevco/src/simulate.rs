@@ -1,0 +1,252 @@
+//! One design run as its study would run it: `hevco simulate` and `hevco.simulate`.
+//!
+//! The inputs are resolved once, by the [`Study`]: its cycles (every cycle of the configuration's
+//! `[[cycles]]`, or the ones given; one result each, and the distance-weighted fuel of the mix as the
+//! study computes it), its mass model, its controller (`[controller]`, possibly overridden by the
+//! caller before the study is built), its constraint limits (with the safety margins) and its
+//! performance requirements. So the figures of a design point here are the study's figures of that
+//! point, bit for bit (`hevco simulate --from results/result.json`).
+
+use serde::{Deserialize, Serialize};
+
+use hevco_sim::control::Strategy;
+use hevco_sim::cost::powertrain_cost;
+use hevco_sim::ems::EmsParams;
+use hevco_sim::error::SimError;
+use hevco_sim::performance::Performance;
+use hevco_sim::sim::{run_controller, SimOptions, Trace};
+use hevco_sim::vehicle::WheelDemand;
+
+use crate::report::{ControllerInfo, RunReport};
+use crate::study::{DesignPoint, Study};
+
+/// The `hevco simulate --json` object: the run on the primary cycle (the fields of [`RunReport`]),
+/// the design's mass and performance, and, for several cycles, every cycle's run and the weighted fuel.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimulateReport {
+    /// The run on the primary (first) cycle.
+    #[serde(flatten)]
+    pub run: RunReport,
+    /// Vehicle mass of the design, kg (Table 1's unless the mass model is on).
+    pub mass_kg: f64,
+    /// True when the configuration's mass model was on.
+    pub mass_model: bool,
+    /// Quasi-static performance figures of the design.
+    pub performance: Performance,
+    /// True when the configuration makes the performance requirements constraints
+    /// (`[performance] enabled = true`).
+    pub performance_required: bool,
+    /// The requirements are met: `None` (JSON `null`) when they are not required.
+    pub performance_ok: Option<bool>,
+    /// The requirements broken, by name (`accel_0_100`, `top_speed_ice`, …); empty when met or not
+    /// required.
+    pub performance_broken: Vec<String>,
+    /// Every cycle's run when there are several (the first is `run`); `None` for one cycle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mix: Option<MixReport>,
+}
+
+/// The runs of a design over several cycles.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MixReport {
+    /// One report per cycle, in the study's order, each with its normalised weight.
+    pub cycles: Vec<WeightedRun>,
+    /// Fuel weighted by the cycles' shares of distance, L/100 km (the study's figure).
+    pub fuel_l_per_100km: f64,
+    /// The same, charge-corrected, L/100 km.
+    pub fuel_l_per_100km_corrected: f64,
+    /// Every cycle meets every constraint.
+    pub all_ok: bool,
+}
+
+/// One cycle's run in a mix.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WeightedRun {
+    /// Share of distance (weights normalised to sum 1).
+    pub weight: f64,
+    /// The run.
+    #[serde(flatten)]
+    pub run: RunReport,
+}
+
+/// A simulated design: its report and, when asked for, one trace per cycle.
+#[derive(Debug, Clone)]
+pub struct DesignRun {
+    /// What `simulate --json` prints.
+    pub report: SimulateReport,
+    /// One trace per cycle, in the study's order (empty unless traces were asked for).
+    pub traces: Vec<Trace>,
+}
+
+/// Simulates `point` on every cycle of `study` with the study's controller, mass model, constraint
+/// limits and performance requirements.
+///
+/// ```
+/// use hevco::{config::Config, study::{DesignPoint, Study}};
+/// let study = Study::new(Config::default(), hevco_sim::maps::default_engine_map(),
+///     hevco_sim::maps::default_motor_map(), hevco_sim::cycle::DriveCycle::nedc()).unwrap();
+/// let point = DesignPoint { ice_kw: 84.0, batt_kwh: 9.0, em_kw: 97.0, tau_s: 20.0 };
+/// let run = hevco::simulate::simulate_design(&study, &point, false).unwrap();
+/// assert_eq!(run.report.performance_ok, None); // not required by default
+/// assert_eq!(run.report.run.fuel_l_per_100km, study.outcome(&point).unwrap().fuel_l_per_100km);
+/// ```
+pub fn simulate_design(
+    study: &Study,
+    point: &DesignPoint,
+    record_trace: bool,
+) -> Result<DesignRun, SimError> {
+    let config = study.config();
+    let vehicle = study.vehicle(point.design())?;
+    check_pack_voltage(&vehicle, config.battery.nominal_voltage_v)?;
+    let ems = EmsParams {
+        tau_s: point.tau_s,
+        ..config.ems
+    };
+    let options = SimOptions {
+        record_trace,
+        limits: config.safety_margins.apply(&config.constraints),
+    };
+    let strategy = &config.controller;
+    let cost = powertrain_cost(&vehicle, &config.cost);
+    let mut runs = Vec::new();
+    let mut traces = Vec::new();
+    let (mut fuel, mut fuel_corrected) = (0.0, 0.0);
+    for (cycle, weight) in study.cycles() {
+        let demand = WheelDemand::new(&vehicle.config.body, cycle);
+        let run = run_controller(&vehicle, strategy, &ems, &demand, &options)?;
+        fuel += weight * run.result.summary.fuel_l_per_100km;
+        fuel_corrected += weight * run.result.summary.fuel_l_per_100km_corrected;
+        let mut report = RunReport::new(&vehicle, point.tau_s, &run.result.summary, cost);
+        report.controller = ControllerInfo {
+            strategy: strategy.strategy.name().into(),
+            formulation: ems.formulation.name().into(),
+            tau_s: (strategy.strategy == Strategy::Rule).then_some(point.tau_s),
+            ecms_s: run.ecms_s,
+            ecms_s_given: (strategy.strategy == Strategy::Ecms).then_some(strategy.ecms.s.is_some()),
+            dp_soc_points: (strategy.strategy == Strategy::Dp).then_some(strategy.dp.n_soc),
+            dp_control_points: (strategy.strategy == Strategy::Dp).then_some(strategy.dp.n_control),
+            dp_predicted_fuel_g: run.dp_predicted_fuel_g,
+        };
+        runs.push(WeightedRun { weight, run: report });
+        if let Some(t) = run.result.trace {
+            traces.push(t);
+        }
+    }
+    let perf = study.performance(&vehicle);
+    let required = config.performance.enabled;
+    let broken: Vec<String> = study
+        .performance_violations(&perf)
+        .into_iter()
+        .map(|(name, _)| name.to_string())
+        .collect();
+    let primary = runs[0].run.clone();
+    let mix = (runs.len() > 1).then(|| MixReport {
+        all_ok: runs.iter().all(|r| r.run.all_ok),
+        cycles: runs,
+        fuel_l_per_100km: fuel,
+        fuel_l_per_100km_corrected: fuel_corrected,
+    });
+    Ok(DesignRun {
+        report: SimulateReport {
+            run: primary,
+            mass_kg: vehicle.config.body.mass_kg,
+            mass_model: config.mass.enabled,
+            performance: perf,
+            performance_required: required,
+            performance_ok: required.then_some(broken.is_empty()),
+            performance_broken: broken,
+            mix,
+        },
+        traces,
+    })
+}
+
+/// The lowest nominal pack voltage accepted, V: 48 V, the lowest traction bus in use (48 V mild
+/// hybrids, LV 148 / ISO 21780). Below it the pack model (all cells in series, one current) would drive
+/// a motor of tens of kW with kiloamperes: e.g. `--batt-kwh 0.01` is one 3.6 V cell behind a 97 kW motor.
+pub const MIN_PACK_VOLTAGE_V: f64 = 48.0;
+
+/// Refuses a pack whose nominal voltage (cells in series × the cell's nominal voltage) is below
+/// [`MIN_PACK_VOLTAGE_V`].
+pub fn check_pack_voltage(
+    vehicle: &hevco_sim::vehicle::Vehicle,
+    cell_nominal_v: f64,
+) -> Result<(), SimError> {
+    let n = vehicle.pack.n_cells();
+    let volts = n as f64 * cell_nominal_v;
+    if volts < MIN_PACK_VOLTAGE_V {
+        let n_min = (MIN_PACK_VOLTAGE_V / cell_nominal_v).ceil();
+        let kwh_min = n_min * vehicle.pack.energy_kwh() / n as f64;
+        return Err(SimError::invalid(
+            "battery (batt_kwh)",
+            format!(
+                "{} kWh = {n} cell(s) in series, {volts:.1} V nominal",
+                hevco_sim::error::fmt_num(vehicle.design.batt_kwh)
+            ),
+            format!(
+                "a pack of at least {MIN_PACK_VOLTAGE_V} V nominal (the lowest traction bus): {n_min} cells of {cell_nominal_v} V, batt_kwh ≥ {kwh_min:.3}"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+impl SimulateReport {
+    /// A readable summary for the terminal: each cycle's run, the weighted fuel of a mix, then the
+    /// design's mass and performance.
+    pub fn to_text(&self) -> String {
+        let mut t = match &self.mix {
+            None => self.run.to_text(),
+            Some(mix) => {
+                let mut t = String::new();
+                for (k, c) in mix.cycles.iter().enumerate() {
+                    if k > 0 {
+                        t.push('\n');
+                    }
+                    t += &format!(
+                        "[cycle {} of {}, weight {:.3}]\n",
+                        k + 1,
+                        mix.cycles.len(),
+                        c.weight
+                    );
+                    t += &c.run.to_text();
+                }
+                t += &format!(
+                    "\nweighted over the {} cycles (shares of distance): fuel {:.3} L/100 km, charge-corrected {:.3} L/100 km; constraints on every cycle {}\n",
+                    mix.cycles.len(),
+                    mix.fuel_l_per_100km,
+                    mix.fuel_l_per_100km_corrected,
+                    if mix.all_ok { "ok" } else { "VIOLATED" }
+                );
+                t
+            }
+        };
+        let p = &self.performance;
+        t += &format!(
+            "\n  mass                {:>10.1} kg   ({})\n",
+            self.mass_kg,
+            if self.mass_model {
+                "mass model on"
+            } else {
+                "Table 1 mass"
+            }
+        );
+        t += &format!(
+            "  performance         0–100 km/h {}, top speed {:.1} km/h (engine alone) / {:.1} km/h (hybrid), gradeability {:.2} % at {} km/h\n",
+            p.accel_0_100_s.map_or("not reached".to_string(), |v| format!("{v:.2} s")),
+            p.top_speed_ice_kmh,
+            p.top_speed_hybrid_kmh,
+            p.gradeability_pct,
+            p.gradeability_speed_kmh
+        );
+        t += &format!(
+            "  requirements        {}\n",
+            match self.performance_ok {
+                None => "not required ([performance] enabled = false)".to_string(),
+                Some(true) => "met".to_string(),
+                Some(false) => format!("VIOLATED ({})", self.performance_broken.join(", ")),
+            }
+        );
+        t
+    }
+}
