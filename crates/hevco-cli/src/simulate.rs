@@ -135,7 +135,7 @@ fn simulate_cycles(common: &CommonArgs, config: &Config) -> Result<Vec<(hevco_si
         if let Some((name, w)) = spec.rsplit_once('@') {
             if !Path::new(spec).exists() {
                 anyhow::bail!(
-                    "--cycle {spec}: a weight (`@{w}`) is for studies (optimize, sweep, pareto), which weight a mix of cycles by distance; allowed for simulate: --cycle {name} (several --cycle give one result each)"
+                    "--cycle {spec}: a weight (`@{w}`) is for studies (optimize, sweep, pareto), which weight a mix of cycles by distance; allowed for simulate: --cycle {name} (each --cycle gives one result)"
                 );
             }
         }

@@ -218,7 +218,7 @@ pub fn simulate_cycles(
         };
         if let Some((name, w)) = weighted {
             return Err(format!(
-                "cycle {name}@{w}: a weight (`@{w}`) is for studies (optimize, sweep, pareto), which weight a mix of cycles by distance; allowed for simulate: cycle={name:?} (several cycles give one result each)"
+                "cycle {name}@{w}: a weight (`@{w}`) is for studies (optimize, sweep, pareto), which weight a mix of cycles by distance; allowed for simulate: cycle {name} (each cycle gives one result)"
             ));
         }
     }

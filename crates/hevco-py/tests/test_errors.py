@@ -76,10 +76,22 @@ def test_acor_errors_are_value_errors():
     assert raises(opt.tell, [1.0]) == "tell() got 1 costs but the outstanding batch has 4 ants"
 
 
-def test_simulate_takes_one_cycle(cli, data):
+def test_simulate_runs_each_cycle_and_refuses_weights(cli, data):
     udds = str(data / "cycles" / "udds.csv")
-    expected = cli.error("simulate", "--cycle", "nedc", "--cycle", udds)
-    assert raises(hevco.simulate, cycle=["nedc", udds]) == expected.replace("--cycle", "cycle")
+    expected = cli.json("simulate", "--json", "--cycle", "nedc", "--cycle", udds)
+    got = hevco.simulate(cycle=["nedc", udds]).summary
+    assert got == expected
+    assert [c["cycle"]["name"] for c in got["mix"]["cycles"]] == ["NEDC", udds]
+    expected = cli.error("simulate", "--cycle", "nedc@0.5")
+    assert raises(hevco.simulate, cycle="nedc@0.5") == expected.replace("--cycle", "cycle")
+
+
+def test_simulate_refuses_arguments_of_another_controller(cli):
+    expected = cli.error("simulate", "--ems", "dp", "--tau-s", "50")
+    got = raises(hevco.simulate, {"tau_s": 50}, ems="dp")
+    assert got == expected.replace("--tau-s", "tau_s").replace("--ems", "ems").replace(
+        "`ems dp`", "`ems=\"dp\"`"
+    ).replace("`ems rule`", "`ems=\"rule\"`"), (got, expected)
 
 
 def test_bad_cycle_weight(cli, tmp_path):

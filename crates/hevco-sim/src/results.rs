@@ -247,8 +247,9 @@ pub struct Trace {
     /// Fuel rate, g/s.
     pub fuel_rate_g_s: Vec<f64>,
     /// The state at the cycle's first sample, before the first step (time, speed, SoC); the CSV and
-    /// the Python trace start with it ([`Trace::with_first_sample`]), one row per cycle sample.
-    #[serde(default)]
+    /// the Python trace start with it ([`Trace::with_first_sample`]), one row per cycle sample. Not
+    /// serialised (the serialised trace stays one entry per step, as `exact_results` hashes it).
+    #[serde(skip)]
     pub start: Option<TraceStart>,
 }
 

@@ -24,7 +24,11 @@ fn normalise(header: &str) -> String {
         let c = match c {
             ' ' | '-' | '/' | '(' | ')' | '[' | ']' | '.' => '_',
             '%' => {
-                out.push_str("_pct");
+                out.push_str(if out.is_empty() || out.ends_with('_') {
+                    "pct"
+                } else {
+                    "_pct"
+                });
                 continue;
             }
             c => c,
