@@ -34,7 +34,7 @@ pub(crate) fn run_tune(a: TuneArgs) -> Result<Outcome> {
     }
     config.validate()?;
     let design = crate::design_args::design(a.ice_kw, a.batt_kwh, a.em_kw, &config)?;
-    let study = build_study(&a.common, &config)?;
+    let (study, _) = build_study(&a.common, &config)?;
     let r = study.tune(design)?;
     if a.json {
         output::print(&format!("{}\n", serde_json::to_string_pretty(&r)?))?;

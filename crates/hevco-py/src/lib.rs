@@ -17,6 +17,7 @@
 mod acor;
 mod inputs;
 mod pool;
+mod simulate;
 mod study;
 mod tune;
 
