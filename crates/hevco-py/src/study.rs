@@ -332,6 +332,7 @@ impl Study {
             em_kw: in_range("em_kw", em_kw, config.design.em_kw, 1.0, 2000.0, "kW")?,
             batt_kwh: in_range("batt_kwh", batt_kwh, config.design.batt_kwh, 0.01, 1000.0, "kWh")?,
             tau_s: in_range("tau_s", tau_s, config.ems.tau_s, 1e-3, 1e5, "s")?,
+            control: self.study.initial_control(),
         };
         let before = config.controller;
         crate::simulate::apply_controller_args(
@@ -751,11 +752,12 @@ impl Evaluation {
         Ok(out)
     }
 
-    /// Rebuilds an evaluation from the fields of `__reduce__` (exact, NaN included; fuel [raw, corrected]).
+    /// Rebuilds an evaluation from the fields of `__reduce__` (exact, NaN included; design: sizes, τ
+    /// and the six rule parameters of `RuleControl`; fuel [raw, corrected]).
     #[staticmethod]
     fn from_fields(
         index: usize,
-        design: [f64; 4],
+        design: [f64; 10],
         fuel_l_per_100km: [f64; 2],
         cost_eur: f64,
         objective: f64,
@@ -770,6 +772,14 @@ impl Evaluation {
                     batt_kwh: design[1],
                     em_kw: design[2],
                     tau_s: design[3],
+                    control: hevco::control::RuleControl {
+                        engine_on_fraction: design[4],
+                        engine_min_load_fraction: design[5],
+                        engine_max_load_fraction: design[6],
+                        charge_trigger_soc: design[7],
+                        charge_c_rate: design[8],
+                        ev_speed_m_s: design[9],
+                    },
                 },
                 fuel_l_per_100km: fuel_l_per_100km[0],
                 fuel_l_per_100km_corrected: fuel_l_per_100km[1],
@@ -787,15 +797,26 @@ impl Evaluation {
         slf: &Bound<'py, Self>,
     ) -> PyResult<(
         Bound<'py, PyAny>,
-        (usize, [f64; 4], [f64; 2], f64, f64, bool, usize),
+        (usize, [f64; 10], [f64; 2], f64, f64, bool, usize),
     )> {
         let e = &slf.get().inner;
-        let d = &e.design;
+        let (d, c) = (&e.design, &e.design.control);
         Ok((
             slf.get_type().getattr("from_fields")?,
             (
                 e.index,
-                [d.ice_kw, d.batt_kwh, d.em_kw, d.tau_s],
+                [
+                    d.ice_kw,
+                    d.batt_kwh,
+                    d.em_kw,
+                    d.tau_s,
+                    c.engine_on_fraction,
+                    c.engine_min_load_fraction,
+                    c.engine_max_load_fraction,
+                    c.charge_trigger_soc,
+                    c.charge_c_rate,
+                    c.ev_speed_m_s,
+                ],
                 [e.fuel_l_per_100km, e.fuel_l_per_100km_corrected],
                 e.cost_eur,
                 e.objective,
