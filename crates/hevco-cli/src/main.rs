@@ -68,7 +68,7 @@ Examples:
   hevco simulate --cycle udds --json          a built-in cycle (hevco cycles lists them) or a CSV file
   hevco simulate --engine-map ../shared/data/maps/engine_si41.toml --motor-map ../shared/data/maps/motor_ac75.toml")]
     Simulate(SimulateArgs),
-    /// Run the nested co-design (sizes outside, energy-management τ inside) and write a results folder.
+    /// Run the nested co-design (sizes outside, energy-management control inside) and write a results folder.
     #[command(after_help = "\
 Examples:
   hevco optimize

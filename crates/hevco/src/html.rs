@@ -259,7 +259,7 @@ pub fn report_html(result: &StudyResult, tables_md: &str, svgs: &[(&str, &str)])
         result.formulation.name(),
         result.seed,
         match result.controller.strategy {
-            hevco_sim::control::Strategy::Rule => "nested ACO<sub>R</sub> (sizes outside, energy-management τ inside)",
+            hevco_sim::control::Strategy::Rule => "nested ACO<sub>R</sub> (sizes outside, energy-management control inside)",
             hevco_sim::control::Strategy::Ecms => "ACO<sub>R</sub> over the sizes, ECMS (equivalence factor found per design) as the controller",
             hevco_sim::control::Strategy::Dp => "ACO<sub>R</sub> over the sizes, dynamic programming as the controller",
         }
@@ -313,7 +313,7 @@ pub fn report_html(result: &StudyResult, tables_md: &str, svgs: &[(&str, &str)])
          <div class=\"d\">{} · {} simulations</div></div>",
         ev.outer,
         if result.controller.strategy == hevco_sim::control::Strategy::Rule {
-            format!("{} inner (τ) evaluations", ev.inner)
+            format!("{} inner (control) evaluations", ev.inner)
         } else {
             format!("{} controller runs", ev.inner)
         },

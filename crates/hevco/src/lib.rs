@@ -2,7 +2,7 @@
 //!
 //! The study of *Application of Ant Colony Optimization for Co-Design of Hybrid Electric Vehicles*
 //! (sections 5–6): [`config`] reads the study file, [`study`] runs the nested ACO_R loops (sizes outside,
-//! energy-management τ inside), [`sweep`] evaluates a grid of sizes, and [`report`] and [`plots`] turn
+//! energy-management control inside), [`sweep`] evaluates a grid of sizes, and [`report`] and [`plots`] turn
 //! the results into JSON, CSV, Markdown tables, SVG figures and an HTML page.
 //!
 //! This crate knows nothing about terminals or argument parsing; the `hevco` binary does.

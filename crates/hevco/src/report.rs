@@ -271,7 +271,7 @@ pub fn tables_markdown(result: &StudyResult, bounds: &Bounds) -> String {
     let _ = writeln!(
         t,
         "Controller: {}.\n",
-        controller_sentence(&result.controller, bounds)
+        controller_sentence(&result.controller, &result.control_tuned, bounds)
     );
     let paper = is_papers_study(result, bounds);
     if !paper {

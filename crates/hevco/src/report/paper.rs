@@ -29,9 +29,20 @@ pub fn is_papers_study(result: &StudyResult, bounds: &Bounds) -> bool {
 }
 
 /// The study's controller and its parameters, in words.
-pub(super) fn controller_sentence(c: &hevco_sim::control::StrategyConfig, bounds: &Bounds) -> String {
+pub(super) fn controller_sentence(
+    c: &hevco_sim::control::StrategyConfig,
+    tuned: &[crate::control::ControlParam],
+    bounds: &Bounds,
+) -> String {
     use hevco_sim::control::Strategy;
     match c.strategy {
+        Strategy::Rule if tuned.is_empty() => "the paper's rules with the initial control fixed (no inner search)".to_owned(),
+        Strategy::Rule if tuned.len() > 1 => format!(
+            "the paper's rules with the low-pass filter of eq. 13 and a control vector searched by the inner ACO_R: {} (τ in [{}, {}] s; see the control-vector table)",
+            tuned.iter().map(|p| p.name()).collect::<Vec<_>>().join(", "),
+            bounds.tau_s[0],
+            bounds.tau_s[1]
+        ),
         Strategy::Rule => format!(
             "the paper's rules with the low-pass filter of eq. 13, its τ searched by the inner ACO_R in [{}, {}] s",
             bounds.tau_s[0], bounds.tau_s[1]

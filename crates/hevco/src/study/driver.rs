@@ -230,6 +230,7 @@ impl Study {
             objective: self.config.objective.kind,
             formulation: self.config.ems.formulation,
             controller: self.config.controller,
+            control_tuned: self.config.control.tune.clone(),
             cycle: self
                 .cycles
                 .iter()

@@ -204,6 +204,9 @@ pub struct StudyResult {
     /// The study's energy-management controller and its settings (`[controller]`).
     #[serde(default)]
     pub controller: hevco_sim::control::StrategyConfig,
+    /// The rule parameters the inner loop tuned (`[control] tune`; empty: none).
+    #[serde(default)]
+    pub control_tuned: Vec<crate::control::ControlParam>,
     /// Cycle name.
     pub cycle: String,
     /// The initial design with the initial τ.
