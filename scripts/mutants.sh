@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Mutation testing of one crate, or of some of its files, with cargo-mutants: a developer's command,
-# too slow for CI on 2 cores (each mutant is a rebuild and a test run; the whole of hevco-sim is
-# about 2 100 mutants).
+# too slow for CI on 2 cores (each mutant is a rebuild and a test run; hevco-sim has about 2 200
+# mutants, acor about 500).
 #
 #   scripts/mutants.sh <package> [<file>...] [-- <more cargo-mutants options>]
 #
@@ -9,14 +9,22 @@
 #   scripts/mutants.sh hevco-sim -- --shard 0/50 --sharding round-robin
 #   scripts/mutants.sh acor
 #
-# Results go to target/mutants/<package>[-<file stem>...]/mutants.out (caught.txt, missed.txt,
-# timeout.txt, unviable.txt). The tests build in release mode, as the project's tests are run.
-# Record the score and the surviving mutants (killed by a test, or listed as equivalent with the
-# reason) in the crate's tests/README.md. Install the tool once with `cargo install cargo-mutants`.
+# Speed: the mutants build with the `mutants` profile (Cargo.toml: incremental, opt-level 1), in their
+# own target directory ($MUTANTS_TARGET_DIR, default /tmp/hevco-mutants-target, reused between runs, so
+# only the first mutant pays for the dependencies), copied under $MUTANTS_SCRATCH_DIR (default
+# /tmp/hevco-mutants-scratch, beside a `shared` link to ../shared, which the tests read), one job at a
+# time under `nice`; each mutant runs only the package's fast test targets ($MUTANTS_TEST_ARGS, default per package below: unit tests and
+# the integration tests that take seconds). A mutant these miss may still be caught by the slower
+# targets: re-run the missed ones with MUTANTS_TEST_ARGS="--lib --tests" before calling them missed.
+#
+# Results go to target/mutants/<package>[-<file stem>...][-<shard>]/mutants.out (caught.txt,
+# missed.txt, timeout.txt, unviable.txt). Record the score and the surviving mutants (killed by a test,
+# or listed as equivalent with the reason) in the crate's tests/README.md. Install the tool once with
+# `cargo install cargo-mutants`.
 set -euo pipefail
 
 if [[ $# -lt 1 || $1 == -h || $1 == --help ]]; then
-    sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//'
     exit 2
 fi
 if ! cargo mutants --version >/dev/null 2>&1; then
@@ -36,13 +44,36 @@ while [[ $# -gt 0 && $1 != -- ]]; do
     shift
 done
 [[ ${1:-} == -- ]] && shift
+for ((i = 1; i <= $#; i++)); do
+    if [[ ${!i} == --shard ]]; then
+        j=$((i + 1))
+        name+="-shard${!j//\//of}"
+    fi
+done
 
+# The fast test targets of each package (seconds each in the mutants profile).
+case $package in
+    hevco-sim) default_tests="--lib --test exact_results --test dp_exhaustive --test physics" ;;
+    acor) default_tests="--lib --tests" ;;
+    *) default_tests="--lib --tests" ;;
+esac
+read -r -a test_args <<<"${MUTANTS_TEST_ARGS:-$default_tests}"
+
+export CARGO_TARGET_DIR=${MUTANTS_TARGET_DIR:-/tmp/hevco-mutants-target}
+# cargo-mutants copies the tree into $TMPDIR; the tests read ../shared beside the repository, so the
+# scratch parent gets a `shared` link to ours.
+shared=$(cd .. && pwd)/shared
+[[ -d $shared ]] || { echo "no $shared beside the repository (the tests read ../shared/data)" >&2; exit 2; }
+export TMPDIR=${MUTANTS_SCRATCH_DIR:-/tmp/hevco-mutants-scratch}
+mkdir -p "$TMPDIR"
+ln -sfn "$shared" "$TMPDIR/shared"
 out="target/mutants/$name"
 mkdir -p "$out"
-echo "cargo-mutants on $package${files[*]:+ (${files[*]})} → $out/mutants.out" >&2
+echo "cargo-mutants on $package${files[*]:+ (${files[*]})} → $out/mutants.out; tests: ${test_args[*]}" >&2
 start=$(date +%s)
 status=0
-cargo mutants --package "$package" "${files[@]}" --output "$out" --cargo-arg=--release "$@" || status=$?
+nice -n 10 cargo mutants --package "$package" "${files[@]}" --output "$out" --profile mutants --jobs 1 \
+    "$@" -- "${test_args[@]}" || status=$?
 echo "finished in $(( $(date +%s) - start )) s (exit $status: 0 all caught, 2 some missed, 3 timeouts)" >&2
 for kind in caught missed timeout unviable; do
     f="$out/mutants.out/$kind.txt"

@@ -1,0 +1,26 @@
+//! The test functions at points away from their optima, by hand, and in the dimensions the
+//! optimizer tests do not use (1-D and 2-D ellipsoid: found by cargo-mutants, issue 15).
+
+use acor::test_functions::{ellipsoid, goldstein_price, rosenbrock, sphere};
+
+#[test]
+fn ellipsoid_in_one_two_and_three_dimensions() {
+    // One variable: the sphere.
+    assert_eq!(ellipsoid(&[3.0]), 9.0);
+    // Two: weights 100^(0/1) = 1 and 100^(1/1) = 100 on x_i, squared.
+    assert_eq!(ellipsoid(&[1.0, 1.0]), 1.0 + 1e4);
+    assert_eq!(ellipsoid(&[2.0, 0.5]), 4.0 + 2500.0);
+    // Three: 1, 10 and 100.
+    assert!((ellipsoid(&[1.0, 1.0, 1.0]) - (1.0 + 100.0 + 1e4)).abs() < 1e-9);
+}
+
+#[test]
+fn sphere_rosenbrock_and_goldstein_price_by_hand() {
+    assert_eq!(sphere(&[1.0, -2.0, 3.0]), 14.0);
+    // 100·(x₂ − x₁²)² + (x₁ − 1)²: at (0, 0) 1; at (−1, 1) 4; over three variables two terms.
+    assert_eq!(rosenbrock(&[0.0, 0.0]), 1.0);
+    assert_eq!(rosenbrock(&[-1.0, 1.0]), 4.0);
+    assert_eq!(rosenbrock(&[0.0, 1.0, 1.0]), 100.0 + 1.0 + 0.0);
+    // At the origin: a = 1 + 1·19 = 20, b = 30 + 0 = 30.
+    assert_eq!(goldstein_price(&[0.0, 0.0]), 600.0);
+}
