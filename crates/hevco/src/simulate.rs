@@ -11,7 +11,6 @@ use serde::{Deserialize, Serialize};
 
 use hevco_sim::control::Strategy;
 use hevco_sim::cost::powertrain_cost;
-use hevco_sim::ems::EmsParams;
 use hevco_sim::error::SimError;
 use hevco_sim::performance::Performance;
 use hevco_sim::sim::{run_controller, SimOptions, Trace};
@@ -85,7 +84,8 @@ pub struct DesignRun {
 /// use hevco::{config::Config, study::{DesignPoint, Study}};
 /// let study = Study::new(Config::default(), hevco_sim::maps::default_engine_map(),
 ///     hevco_sim::maps::default_motor_map(), hevco_sim::cycle::DriveCycle::nedc()).unwrap();
-/// let point = DesignPoint { ice_kw: 84.0, batt_kwh: 9.0, em_kw: 97.0, tau_s: 20.0 };
+/// let point = DesignPoint { ice_kw: 84.0, batt_kwh: 9.0, em_kw: 97.0, tau_s: 20.0,
+///     control: study.initial_control() };
 /// let run = hevco::simulate::simulate_design(&study, &point, false).unwrap();
 /// assert_eq!(run.report.performance_ok, None); // not required by default
 /// assert_eq!(run.report.run.fuel_l_per_100km, study.outcome(&point).unwrap().fuel_l_per_100km);
@@ -98,10 +98,7 @@ pub fn simulate_design(
     let config = study.config();
     let vehicle = study.vehicle(point.design())?;
     check_pack_voltage(&vehicle, config.battery.nominal_voltage_v)?;
-    let ems = EmsParams {
-        tau_s: point.tau_s,
-        ..config.ems
-    };
+    let ems = study.ems_of(point.tau_s, &point.control);
     let options = SimOptions {
         record_trace,
         limits: config.safety_margins.apply(&config.constraints),

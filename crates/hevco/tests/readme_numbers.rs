@@ -193,7 +193,10 @@ fn headline_table(paper: &StudyResult, bms: &StudyResult) -> String {
     };
     row([
         s("control (tuned vector, see [Controller co-design](#controller-co-design))"),
-        format!("τ {} s, the paper's rules (our documented initial values)", b.design.tau_s),
+        format!(
+            "τ {} s, the paper's rules (our documented initial values)",
+            b.design.tau_s
+        ),
         control(&a.design),
         control(&ab.design),
         s("—"),
