@@ -121,7 +121,7 @@ fn a_top_speed_requirement_sizes_the_engine_to_the_road_load_at_that_speed() {
         r.after.cost_eur
     );
     assert!(
-        r.after.all_ok && r.after.performance_ok,
+        r.after.all_ok && r.after.performance_ok == Some(true),
         "{:?}",
         r.after.constraints
     );
@@ -207,7 +207,7 @@ fn the_mass_model_moves_the_gradeability_engine_by_what_the_force_balance_says()
         ("mass model", &moving, need_moving),
     ] {
         let ice = r.after.design.ice_kw;
-        assert!(r.after.all_ok && r.after.performance_ok, "{what}");
+        assert!(r.after.all_ok && r.after.performance_ok == Some(true), "{what}");
         assert!(
             ice > 30.0 + 5.0,
             "{what}: the requirement must move the engine off its bound"
@@ -278,7 +278,7 @@ fn a_0_100_requirement_grows_the_powertrain_until_it_just_holds() {
         sizes(&d),
         r.after.performance.accel_0_100_s
     );
-    assert!(r.after.all_ok && r.after.performance_ok);
+    assert!(r.after.all_ok && r.after.performance_ok == Some(true));
     assert!(d.ice_kw + d.em_kw > unconstrained.after.design.ice_kw + unconstrained.after.design.em_kw + 5.0);
     // The library's 0.01 s Euler step against RK4 at 1 ms: within 0.2 %.
     assert!(t_opt <= t_max * 1.002, "{t_opt} s > {t_max} s");
