@@ -43,6 +43,17 @@ fn run(study: &Study) -> StudyResult {
 }
 
 /// Only the named requirements (the others 0 = off).
+/// The study configuration of these tests: the paper's inner loop (τ alone; the subject here is the
+/// requirement, and the τ search is faster), no sequential baseline, no DP reference.
+fn base() -> Config {
+    Config {
+        control: hevco::control::ControlConfig::paper(),
+        sequential_baseline: false,
+        dp_reference: false,
+        ..Config::default()
+    }
+}
+
 fn requirements(accel_s: f64, top_speed_kmh: f64, grade_pct: f64) -> PerformanceConfig {
     PerformanceConfig {
         enabled: true,
@@ -104,7 +115,7 @@ fn a_top_speed_requirement_sizes_the_engine_to_the_road_load_at_that_speed() {
     let top_kmh = 175.0;
     let config = Config {
         performance: requirements(0.0, top_kmh, 0.0),
-        ..Config::default()
+        ..base()
     };
     let b = config.body.clone();
     let v = top_kmh / 3.6;
@@ -166,7 +177,7 @@ fn the_mass_model_moves_the_gradeability_engine_by_what_the_force_balance_says()
     let grade_pct = 10.0;
     let base = Config {
         performance: requirements(0.0, 0.0, grade_pct),
-        ..Config::default()
+        ..base()
     };
     let v_kmh = base.performance.gradeability_speed_kmh;
     let fixed = run(&study_on(base.clone(), nedc()));
@@ -247,7 +258,7 @@ fn accel_0_100_s(vehicle: &Vehicle, soc: f64) -> f64 {
 
 #[test]
 fn a_0_100_requirement_grows_the_powertrain_until_it_just_holds() {
-    let config = Config::default();
+    let config = base();
     let s0 = study_on(config.clone(), nedc());
     let unconstrained = run(&s0);
     let soc = config.ems.soc_initial;
@@ -288,7 +299,7 @@ fn a_0_100_requirement_grows_the_powertrain_until_it_just_holds() {
 #[test]
 fn a_cycle_mix_needs_what_its_hardest_cycle_needs_and_averages_fuel_by_distance() {
     let wltc = hevco_sim::cycles::builtin("wltc3b").expect("built-in WLTC");
-    let config = Config::default();
+    let config = base();
     let alone_nedc = run(&study_on(config.clone(), nedc()));
     let alone_wltc = run(&study_on(config.clone(), vec![(wltc.clone(), 1.0)]));
     let mix_study = study_on(config, vec![(DriveCycle::nedc(), 1.0), (wltc.clone(), 1.0)]);
