@@ -20,15 +20,8 @@ use crate::{in_range, inputs, output, CommonArgs, Outcome};
 pub struct SimulateArgs {
     #[command(flatten)]
     pub common: CommonArgs,
-    /// Engine power, kW (default: the config's design, 84).
-    #[arg(long, allow_negative_numbers = true)]
-    ice_kw: Option<f64>,
-    /// Battery energy, kWh (default 9).
-    #[arg(long, allow_negative_numbers = true)]
-    batt_kwh: Option<f64>,
-    /// Motor power, kW (default 97).
-    #[arg(long, allow_negative_numbers = true)]
-    em_kw: Option<f64>,
+    #[command(flatten)]
+    design: crate::design_args::DesignFlags,
     /// Low-pass-filter time constant τ of the rules, s (default: the config's `[ems] tau_s`, 20).
     /// Refused for ECMS and DP, which have no τ.
     #[arg(long, allow_negative_numbers = true)]
@@ -169,7 +162,7 @@ pub fn run(a: SimulateArgs) -> Result<Outcome> {
             let cycles = simulate_cycles(&a.common, &config)?;
             let (engine, motor) = maps(&a.common, &config)?;
             let study = Study::with_cycles(config.clone(), engine, motor, cycles)?;
-            let d = crate::design_args::design(a.ice_kw, a.batt_kwh, a.em_kw, &config)?;
+            let d = a.design.design(&config)?;
             let point = DesignPoint {
                 ice_kw: d.ice_kw,
                 em_kw: d.em_kw,

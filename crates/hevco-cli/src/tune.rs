@@ -10,15 +10,8 @@ use crate::{build_study, output, CommonArgs, Outcome};
 pub(crate) struct TuneArgs {
     #[command(flatten)]
     common: CommonArgs,
-    /// Engine power, kW (default: the config's design, 84).
-    #[arg(long, allow_negative_numbers = true)]
-    ice_kw: Option<f64>,
-    /// Battery energy, kWh (default: the config's design, 9).
-    #[arg(long, allow_negative_numbers = true)]
-    batt_kwh: Option<f64>,
-    /// Motor power, kW (default: the config's design, 97).
-    #[arg(long, allow_negative_numbers = true)]
-    em_kw: Option<f64>,
+    #[command(flatten)]
+    design: crate::design_args::DesignFlags,
     /// Seed of the search (default: the config's).
     #[arg(long)]
     seed: Option<u64>,
@@ -33,7 +26,7 @@ pub(crate) fn run_tune(a: TuneArgs) -> Result<Outcome> {
         config.seed = seed;
     }
     config.validate()?;
-    let design = crate::design_args::design(a.ice_kw, a.batt_kwh, a.em_kw, &config)?;
+    let design = a.design.design(&config)?;
     let (study, _) = build_study(&a.common, &config)?;
     let r = study.tune(design)?;
     if a.json {

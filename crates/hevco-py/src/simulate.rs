@@ -6,6 +6,7 @@ use pyo3::prelude::*;
 
 use hevco::config::Config;
 use hevco_sim::control::Strategy;
+use hevco_sim::vehicle::Design;
 
 use crate::value_error;
 
@@ -90,4 +91,22 @@ pub(crate) fn in_range(
         )));
     }
     Ok(v)
+}
+
+/// The sizes `ice_kw`, `batt_kwh`, `em_kw` (or the config's design) checked against [`Design`]'s
+/// ranges, as the CLI checks its flags.
+pub(crate) fn design(
+    ice_kw: Option<f64>,
+    batt_kwh: Option<f64>,
+    em_kw: Option<f64>,
+    config: &Config,
+) -> PyResult<Design> {
+    let d = &config.design;
+    let (p_lo, p_hi) = Design::POWER_KW_RANGE;
+    let (e_lo, e_hi) = Design::ENERGY_KWH_RANGE;
+    Ok(Design {
+        ice_kw: in_range("ice_kw", ice_kw, d.ice_kw, p_lo, p_hi, "kW")?,
+        em_kw: in_range("em_kw", em_kw, d.em_kw, p_lo, p_hi, "kW")?,
+        batt_kwh: in_range("batt_kwh", batt_kwh, d.batt_kwh, e_lo, e_hi, "kWh")?,
+    })
 }

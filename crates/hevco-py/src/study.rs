@@ -327,10 +327,11 @@ impl Study {
         dp_control_points: Option<usize>,
     ) -> PyResult<(String, Option<Bound<'py, PyDict>>, Option<Bound<'py, PyDict>>)> {
         let mut config = self.study.config().clone();
+        let d = crate::simulate::design(ice_kw, batt_kwh, em_kw, &config)?;
         let point = DesignPoint {
-            ice_kw: in_range("ice_kw", ice_kw, config.design.ice_kw, 1.0, 2000.0, "kW")?,
-            em_kw: in_range("em_kw", em_kw, config.design.em_kw, 1.0, 2000.0, "kW")?,
-            batt_kwh: in_range("batt_kwh", batt_kwh, config.design.batt_kwh, 0.01, 1000.0, "kWh")?,
+            ice_kw: d.ice_kw,
+            em_kw: d.em_kw,
+            batt_kwh: d.batt_kwh,
             tau_s: in_range("tau_s", tau_s, config.ems.tau_s, 1e-3, 1e5, "s")?,
             control: self.study.initial_control(),
         };

@@ -22,7 +22,7 @@ const MAX_LINES: usize = 600;
 /// Files over [`MAX_LINES`] today, with their line count as a ratchet: the test fails when one grows,
 /// and when one is back under the limit (then delete its row). Lower a number when you shrink a
 /// file. Paths are relative to the workspace root.
-const LONG_FILES: &[(&str, usize)] = &[("crates/hevco-py/src/study.rs", 849)];
+const LONG_FILES: &[(&str, usize)] = &[("crates/hevco-py/src/study.rs", 848)];
 
 /// The library crates: no terminal, no clock, no files (ARCHITECTURE.md, "Invariants").
 const LIBRARIES: &[&str] = &["hevco-sim", "acor", "hevco"];
