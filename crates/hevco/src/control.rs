@@ -281,6 +281,11 @@ impl ControlConfig {
         }
     }
 
+    /// True when more than τ is tuned (the vector search, its knob and the polish apply).
+    pub fn is_vector(&self) -> bool {
+        self.tune.len() > 1
+    }
+
     /// The tuned parameters other than τ, in the order of [`ControlParam::ALL`].
     pub fn tuned_rules(&self) -> Vec<ControlParam> {
         ControlParam::ALL

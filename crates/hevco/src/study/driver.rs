@@ -170,7 +170,7 @@ impl Study {
         };
         // The optimum's control is tuned once more, with recording (and with the larger polish
         // budget when a vector is tuned); it replaces the outer loop's control only when better.
-        let polish = self.config.control.tune.len() > 1;
+        let polish = self.config.control.is_vector();
         let rerun = self.optimize_control(
             best.design.design(),
             design_seed(

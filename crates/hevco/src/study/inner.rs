@@ -91,7 +91,7 @@ impl Study {
     /// else `[control]`'s per-parameter sizes (the `polish_*` ones when `polish`).
     fn inner_params(&self, dim: usize, polish: bool) -> acor::Params {
         let mut params = self.config.inner.to_params();
-        if self.config.control.tune.len() > 1 {
+        if self.config.control.is_vector() {
             let c = &self.config.control;
             let (k, m) = if polish {
                 (c.polish_archive_per_parameter, c.polish_evaluations_per_parameter)
@@ -132,7 +132,7 @@ impl Study {
                 points: Vec::new(),
             });
         }
-        let knob = self.config.control.tune.len() > 1 && self.config.control.tune.contains(&KNOB);
+        let knob = self.config.control.is_vector() && self.config.control.tune.contains(&KNOB);
         let space: Vec<_> = self
             .control_space()
             .into_iter()
@@ -140,7 +140,7 @@ impl Study {
             .collect();
         let (lo_log, hi_log) = (space[0].1, space[0].2);
         let params = self.inner_params(space.len(), polish);
-        let vector = self.config.control.tune.len() > 1;
+        let vector = self.config.control.is_vector();
         let control_at = |x: &[f64]| -> RuleControl {
             let mut ems = initial.applied(&self.config.ems);
             for (&(p, _, _), &v) in space.iter().zip(x).skip(1) {

@@ -109,10 +109,12 @@ impl Study {
         finite_or_max(mix.fuel_on(o.fuel) + penalty)
     }
 
-    /// The objective the inner search follows when it tunes more than τ ([`crate::control`]): the
+    /// The objective the inner search follows when it tunes more than τ but not the charge-sustaining
+    /// knob ([`crate::control`]; with the knob every candidate is judged by the inner objective): the
     /// charge-corrected fuel plus the penalties of eq. 22–23 and the driving power, and of charge
     /// sustaining only beyond [`SEARCH_CHARGE_BAND`] × ε₀ (the correction makes runs that end at
-    /// another SoC comparable; the last step of the search brings ΔSoC within ε₀). L/100 km.
+    /// another SoC comparable). The search's result is still the run with the best inner objective.
+    /// L/100 km.
     pub fn search_objective(&self, mix: &MixRun) -> f64 {
         let o = &self.config.objective;
         let eps = self.config.constraints.charge_sustaining_eps.max(1e-9);
