@@ -285,6 +285,13 @@ impl Cell {
         self.params.charge_c_rate_limit * self.params.capacity_ah
     }
 
+    /// Polarisation resistance `R_p` (Ω) and time constant `τ_p = R_p·C_p` (s) at a SoC (the nodes
+    /// [`Cell::step`] uses), for models that carry `V_cp` as a state of their own (the DP).
+    pub(crate) fn polarisation_at(&self, soc: f64) -> (f64, f64) {
+        let v = self.nodes_located(self.locate_soc(soc));
+        (v[2], v[3])
+    }
+
     /// Open-circuit voltage and internal resistance at a located SoC.
     #[inline(always)]
     pub(crate) fn ocv_r_located(&self, loc: (usize, f64)) -> (f64, f64) {

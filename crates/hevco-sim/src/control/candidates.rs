@@ -111,8 +111,12 @@ pub(crate) fn engine_candidates(
     kind
 }
 
-/// The cell seen at one SoC: EMF `E = V_oc − V_cp`, `R_int`, chemical voltage `V_oc`, and the pack's
-/// terminal-power window with the time loop's margin, W per cell.
+/// Margin kept on the C-rate limit's power under `paper` (1 = none).
+pub(crate) const C_RATE_MARGIN: f64 = 1.0;
+
+/// The cell seen at one SoC: EMF `E = V_oc − V_cp`, `R_int`, chemical voltage `V_oc`, the pack's
+/// terminal-power window with the time loop's margin, W per cell, and the terminal power at the
+/// charging C-rate limit of eq. 23 with the same margin.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct CellAt {
     pub(crate) emf_v: f64,
@@ -120,6 +124,10 @@ pub(crate) struct CellAt {
     pub(crate) r_ohm: f64,
     pub(crate) pwr_min_w: f64,
     pub(crate) pwr_max_w: f64,
+    /// Cell terminal power at the C-rate limit's current `I_f = c_min·C_Ah` (< 0) under `paper`
+    /// (charging floor −∞), `(E·I_f − R_int·I_f²)·margin`, W: a cell power below it breaks eq. 23.
+    /// −∞ under `bms`, whose window (`pwr_min_w`) already ends at the limit.
+    pub(crate) pwr_c_rate_w: f64,
 }
 
 impl CellAt {
@@ -136,12 +144,20 @@ impl CellAt {
     /// [`CellAt::new`] with the limits of `st` already computed.
     pub(crate) fn with_limits(pt: &Powertrain<'_>, st: &CellState, lim: &crate::battery::CellLimits) -> Self {
         let ocv_v = pt.cell.ocv_v(st.soc);
+        let emf_v = ocv_v - st.v_cp_v;
+        let r_ohm = pt.cell.r_int_ohm(st.soc);
+        let i_f = pt.cell.charge_current_floor_a();
         Self {
-            emf_v: ocv_v - st.v_cp_v,
+            emf_v,
             ocv_v,
-            r_ohm: pt.cell.r_int_ohm(st.soc),
+            r_ohm,
             pwr_min_w: lim.pwr_min_w * pt.margin,
             pwr_max_w: lim.pwr_max_w * pt.margin,
+            pwr_c_rate_w: if pt.i_charge_floor_a.is_finite() {
+                f64::NEG_INFINITY
+            } else {
+                (emf_v * i_f - r_ohm * i_f * i_f) * C_RATE_MARGIN
+            },
         }
     }
 
@@ -157,11 +173,27 @@ impl CellAt {
     }
 }
 
-/// The cell power a candidate asks for, within the pack's window, and the excess the window refuses
-/// (per cell, W). `strict`: in traction a candidate beyond the window is infeasible (another candidate
-/// serves), except the last (most engine) one whose excess beyond the discharge limit is unmet
-/// traction; in braking the friction brakes take what the pack cannot absorb. Not strict: every
-/// candidate is clamped, the excess penalised (used when no candidate is feasible).
+/// What the pack makes of the cell power a candidate asks for (per cell, W).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PackPower {
+    /// The cell power within the pack's window.
+    pub(crate) pwr_w: f64,
+    /// What the window refuses: in traction all of it (unmet traction or refused charging), in
+    /// braking only what it refuses of a discharge (regeneration it cannot absorb goes to the
+    /// friction brakes at no cost).
+    pub(crate) excess_w: f64,
+    /// Charging beyond the C-rate limit of eq. 23 (`pwr_c_rate_w − pwr_w` when positive): zero under
+    /// `bms`, whose window ends at the limit; under `paper` the regeneration the rules would put into
+    /// the pack beyond −3 C.
+    pub(crate) c_rate_excess_w: f64,
+}
+
+/// The cell power a candidate asks for, within the pack's window, and what breaks a limit (see
+/// [`PackPower`]). `strict`: in traction a candidate beyond the window or the C-rate limit is
+/// infeasible (another candidate serves), except the last (most engine) one whose excess beyond the
+/// discharge limit is unmet traction; in braking the friction brakes take what the window cannot
+/// absorb and the charging beyond the C-rate limit is reported. Not strict: every candidate is
+/// clamped, the excess penalised (used when no candidate is feasible).
 #[inline(always)]
 pub(crate) fn pack_power(
     kind: StepKind,
@@ -169,18 +201,23 @@ pub(crate) fn pack_power(
     is_last: bool,
     cell: &CellAt,
     strict: bool,
-) -> Option<(f64, f64)> {
+) -> Option<PackPower> {
     let p = cand.pwr_cell_w;
-    if kind == StepKind::Traction && strict && (p < cell.pwr_min_w || (p > cell.pwr_max_w && !is_last)) {
+    if kind == StepKind::Traction
+        && strict
+        && (p < cell.pwr_min_w || p < cell.pwr_c_rate_w || (p > cell.pwr_max_w && !is_last))
+    {
         return None;
     }
     let clamped = p.max(cell.pwr_min_w).min(cell.pwr_max_w);
-    // Regeneration the pack cannot absorb goes to the friction brakes at no cost; in traction every
-    // refused watt is penalised.
     let excess_w = if kind == StepKind::Traction {
         (p - clamped).abs()
     } else {
         (p - clamped).max(0.0)
     };
-    Some((clamped, excess_w))
+    Some(PackPower {
+        pwr_w: clamped,
+        excess_w,
+        c_rate_excess_w: (cell.pwr_c_rate_w - clamped).max(0.0),
+    })
 }

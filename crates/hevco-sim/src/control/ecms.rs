@@ -33,7 +33,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::control::candidates::{engine_candidates, pack_power, Candidate, CellAt};
+use crate::control::candidates::{engine_candidates, pack_power, Candidate, CellAt, PackPower};
 use crate::ems::EmsParams;
 use crate::error::{check_positive, check_range, SimError};
 use crate::results::{SimOptions, SimResult};
@@ -160,7 +160,11 @@ impl Controller for EcmsPolicy {
         let mut best = (f64::INFINITY, usize::MAX);
         for strict in [true, false] {
             for (j, cand) in self.candidates.iter().enumerate() {
-                let Some((pwr_w, excess_w)) = pack_power(kind, cand, j == last, &cell, strict) else {
+                // Under `bms` (the ECMS's formulation) the window ends at the C-rate limit, so
+                // `c_rate_excess_w` is zero.
+                let Some(PackPower { pwr_w, excess_w, .. }) =
+                    pack_power(kind, cand, j == last, &cell, strict)
+                else {
                     continue;
                 };
                 let pwr_chem_w = cell.ocv_v * cell.current_a(pwr_w) * pt.n_cells;

@@ -1,0 +1,541 @@
+//! The Bellman recursion of [`super::dp_optimal`]: grids, the cost-to-go with its boundary lines, the
+//! minimisation of one state, the backward pass and the forward policy (see the parent's docs).
+
+use rayon::prelude::*;
+
+use super::DpParams;
+use crate::battery::CellState;
+use crate::control::candidates::{engine_candidates, pack_power, Candidate, CellAt, StepKind};
+use crate::ems::EmsParams;
+use crate::error::SimError;
+use crate::powertrain::Powertrain;
+use crate::results::SimOptions;
+use crate::step::{Controller, Split, StepContext};
+use crate::vehicle::WheelDemand;
+
+/// A uniform grid of one state (SoC, or the polarisation voltage).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Grid {
+    pub(super) soc0: f64,
+    step: f64,
+    inv_step: f64,
+    pub(super) n: usize,
+}
+
+impl Grid {
+    fn new(lo: f64, hi: f64, n: usize) -> Self {
+        let step = if n > 1 { (hi - lo) / (n - 1) as f64 } else { 0.0 };
+        Self {
+            soc0: lo,
+            step,
+            inv_step: if step > 0.0 { 1.0 / step } else { 0.0 },
+            n,
+        }
+    }
+
+    fn soc(&self, i: usize) -> f64 {
+        self.soc0 + self.step * i as f64
+    }
+
+    pub(super) fn last(&self) -> f64 {
+        self.soc(self.n - 1)
+    }
+
+    /// The cell `i` (≤ n − 2) holding `x` and the fraction of the way to `i + 1`, clamped to
+    /// `[0, 1]` (flat beyond the grid).
+    #[inline(always)]
+    fn locate(&self, x: f64) -> (usize, f64) {
+        let pos = (x - self.soc0) * self.inv_step;
+        let i = (pos.max(0.0) as usize).min(self.n - 2);
+        (i, (pos - i as f64).clamp(0.0, 1.0))
+    }
+}
+
+/// The cost-to-go at one step boundary, with its feasible SoC region `[lo, hi]` and the values on its
+/// boundary lines, for each polarisation-voltage slice (one slice when `V_cp` is not a state).
+#[derive(Debug, Clone, Copy)]
+struct Layer<'a> {
+    /// The layer's `V_cp` slices (one: `V_cp` is not a state there).
+    vcp: Grid,
+    /// `n_vcp × n_soc`, slice-major.
+    values: &'a [f64],
+    lo: f64,
+    hi: f64,
+    /// Values on the lines, one per slice.
+    j_lo: &'a [f64],
+    j_hi: &'a [f64],
+}
+
+/// The polarisation of the cell over one step from a state: `V_cp' = a·V_cp + gain·I`.
+#[derive(Debug, Clone, Copy)]
+struct Polar {
+    a: f64,
+    gain: f64,
+}
+
+/// Everything the minimisation of one state needs.
+pub(super) struct StepProblem<'a> {
+    kind: StepKind,
+    candidates: &'a [Candidate],
+    dt_s: f64,
+    /// SoC change per ampere over the step: `−Δt / (3600·C)`.
+    dsoc_per_a: f64,
+    /// g per W of unmet traction over the step.
+    unmet_g_per_w: f64,
+    /// g per W of charging beyond the C-rate limit over the step.
+    c_rate_g_per_w: f64,
+    /// Per-cell excess to pack W.
+    n_cells: f64,
+    grid: Grid,
+    soc_penalty_per_unit: f64,
+    next: Layer<'a>,
+}
+
+impl StepProblem<'_> {
+    /// Cost-to-go of one `V_cp` slice at SoC `soc`: linear interpolation on the grid, with the
+    /// boundary lines replacing the grid points outside the feasible region, and a steep linear
+    /// penalty beyond it.
+    #[inline(always)]
+    fn slice_cost(&self, slice: usize, soc: f64) -> f64 {
+        let layer = &self.next;
+        let (j_lo, j_hi) = (layer.j_lo[slice], layer.j_hi[slice]);
+        if soc <= layer.lo {
+            return j_lo + self.soc_penalty_per_unit * (layer.lo - soc);
+        }
+        if soc >= layer.hi {
+            return j_hi + self.soc_penalty_per_unit * (soc - layer.hi);
+        }
+        let g = &self.grid;
+        let values = &layer.values[slice * g.n..(slice + 1) * g.n];
+        let x = (soc - g.soc0) * g.inv_step;
+        let i = (x.max(0.0) as usize).min(g.n - 2);
+        let soc_a = g.soc(i);
+        let soc_b = g.soc(i + 1);
+        let (xa, va) = if soc_a <= layer.lo {
+            (layer.lo, j_lo)
+        } else {
+            (soc_a, values[i])
+        };
+        let (xb, vb) = if soc_b >= layer.hi {
+            (layer.hi, j_hi)
+        } else {
+            (soc_b, values[i + 1])
+        };
+        let span = xb - xa;
+        if span <= 0.0 {
+            va.min(vb)
+        } else {
+            va + (vb - va) * ((soc - xa) / span)
+        }
+    }
+
+    /// Cost-to-go at the next boundary for state (`soc`, `v_cp_v`); linear between `V_cp` slices.
+    #[inline(always)]
+    pub(super) fn cost_to_go(&self, soc: f64, v_cp_v: f64) -> f64 {
+        if self.next.vcp.n < 2 {
+            return self.slice_cost(0, soc);
+        }
+        let (j, f) = self.next.vcp.locate(v_cp_v);
+        let a = self.slice_cost(j, soc);
+        let b = self.slice_cost(j + 1, soc);
+        a + (b - a) * f
+    }
+
+    /// Stage cost (g), next SoC and next `V_cp` of candidate `j` from (`soc`, `v_cp_v`), if feasible.
+    #[inline(always)]
+    fn transition(
+        &self,
+        soc: f64,
+        v_cp_v: f64,
+        cell: &CellAt,
+        polar: Polar,
+        j: usize,
+        strict: bool,
+    ) -> Option<(f64, f64, f64)> {
+        let cand = &self.candidates[j];
+        let pack = pack_power(self.kind, cand, j + 1 == self.candidates.len(), cell, strict)?;
+        let current_a = cell.current_a(pack.pwr_w);
+        let soc_next = soc + current_a * self.dsoc_per_a;
+        let mut stage_g = cand.fuel_rate_g_s * self.dt_s
+            + self.unmet_g_per_w * (cand.pwr_unmet_w + pack.excess_w * self.n_cells);
+        if pack.c_rate_excess_w > 0.0 {
+            stage_g += self.c_rate_g_per_w * pack.c_rate_excess_w * self.n_cells;
+        }
+        Some((stage_g, soc_next, v_cp_v * polar.a + polar.gain * current_a))
+    }
+
+    /// The best candidate from (`soc`, `v_cp_v`): (cost-to-go, index).
+    #[inline]
+    fn best(&self, soc: f64, v_cp_v: f64, cell: &CellAt, polar: Polar) -> (f64, usize) {
+        for strict in [true, false] {
+            let mut best = (f64::INFINITY, usize::MAX);
+            for j in 0..self.candidates.len() {
+                if let Some((stage_g, soc_next, vcp_next)) =
+                    self.transition(soc, v_cp_v, cell, polar, j, strict)
+                {
+                    let cost = stage_g + self.cost_to_go(soc_next, vcp_next);
+                    if cost < best.0 {
+                        best = (cost, j);
+                    }
+                }
+            }
+            if best.1 != usize::MAX {
+                return best;
+            }
+        }
+        // Unreachable: the relaxed pass accepts every candidate, and there is at least one.
+        (f64::INFINITY, 0)
+    }
+
+    /// The largest (`charge = true`) or smallest SoC change over the step from `soc` (`V_cp = 0`).
+    fn extreme_dsoc(&self, soc: f64, cell: &CellAt, charge: bool) -> f64 {
+        let polar = Polar { a: 1.0, gain: 0.0 };
+        for strict in [true, false] {
+            let mut extreme: Option<f64> = None;
+            for j in 0..self.candidates.len() {
+                if let Some((_, soc_next, _)) = self.transition(soc, 0.0, cell, polar, j, strict) {
+                    let d = soc_next - soc;
+                    extreme = Some(match extreme {
+                        None => d,
+                        Some(e) if charge => e.max(d),
+                        Some(e) => e.min(d),
+                    });
+                }
+            }
+            if let Some(d) = extreme {
+                return d;
+            }
+        }
+        0.0
+    }
+}
+
+/// The backward pass: the cost-to-go at every step boundary.
+pub(super) struct CostToGo {
+    pub(super) grid: Grid,
+    /// The `V_cp` slices of each step boundary (`n_steps + 1`).
+    vcp: Vec<Grid>,
+    /// Where each boundary's values start in `values` and its line values in `j_lo`, `j_hi`.
+    offsets: Vec<(usize, usize)>,
+    /// Boundary `k` (before step `k`): `n_vcp(k) × n_soc` values, slice-major.
+    values: Vec<f64>,
+    pub(super) lo: Vec<f64>,
+    pub(super) hi: Vec<f64>,
+    /// `n_vcp(k)` per boundary.
+    j_lo: Vec<f64>,
+    j_hi: Vec<f64>,
+    unmet_g_per_j: f64,
+    c_rate_g_per_j: f64,
+    soc_penalty_per_unit: f64,
+    n_control: usize,
+}
+
+impl CostToGo {
+    fn layer(&self, k: usize) -> Layer<'_> {
+        let vcp = self.vcp[k];
+        let (v, j) = self.offsets[k];
+        let (n, m) = (self.grid.n, vcp.n);
+        Layer {
+            vcp,
+            values: &self.values[v..v + n * m],
+            lo: self.lo[k],
+            hi: self.hi[k],
+            j_lo: &self.j_lo[j..j + m],
+            j_hi: &self.j_hi[j..j + m],
+        }
+    }
+
+    /// True when `V_cp` is a state at the boundary after step `k`.
+    pub(super) fn vcp_after(&self, k: usize) -> bool {
+        self.vcp[k + 1].n > 1
+    }
+
+    fn problem<'a>(
+        &'a self,
+        pt: &Powertrain<'_>,
+        k: usize,
+        kind: StepKind,
+        candidates: &'a [Candidate],
+        dt_s: f64,
+    ) -> StepProblem<'a> {
+        StepProblem {
+            kind,
+            candidates,
+            dt_s,
+            dsoc_per_a: -dt_s / (3600.0 * pt.capacity_ah),
+            unmet_g_per_w: self.unmet_g_per_j * dt_s,
+            c_rate_g_per_w: self.c_rate_g_per_j * dt_s,
+            n_cells: pt.n_cells,
+            grid: self.grid,
+            soc_penalty_per_unit: self.soc_penalty_per_unit,
+            next: self.layer(k + 1),
+        }
+    }
+
+    /// The optimal cost-to-go from the initial state (SoC₀, `V_cp` = 0) predicted by the backward
+    /// pass, g.
+    pub(super) fn predicted_g(&self, soc_initial: f64, n_cells: f64) -> f64 {
+        let probe = StepProblem {
+            kind: StepKind::Standstill,
+            candidates: &[],
+            dt_s: 0.0,
+            dsoc_per_a: 0.0,
+            unmet_g_per_w: 0.0,
+            c_rate_g_per_w: 0.0,
+            n_cells,
+            grid: self.grid,
+            soc_penalty_per_unit: self.soc_penalty_per_unit,
+            next: self.layer(0),
+        };
+        probe.cost_to_go(soc_initial, 0.0)
+    }
+}
+
+/// Where the second pass carries `V_cp` as a state (see [`super::DpParams::n_vcp`]).
+pub(super) struct VcpPlan {
+    /// The `V_cp` grid of the boundaries where it is a state.
+    pub(super) grid: Grid,
+    /// Per step boundary (`n_steps + 1`): `V_cp` is a state there.
+    pub(super) two_d: Vec<bool>,
+    /// Per step boundary: the `V_cp` assumed where it is not a state (the first pass's forward run).
+    pub(super) v_cp_v: Vec<f64>,
+}
+
+impl VcpPlan {
+    /// The plan from the first pass's forward run: `V_cp` becomes a state over the `window` steps up
+    /// to each step whose C-rate came within `near` of the limit (`near` < 1, e.g. 0.9 · limit),
+    /// on `n_vcp` points spanning 1.5 times the run's `V_cp` range there plus 10 mV.
+    pub(super) fn new(
+        soc: &[f64],
+        v_cp_v: &[f64],
+        dt_s: &[f64],
+        c_rate_near: f64,
+        window: usize,
+        n_vcp: usize,
+    ) -> Self {
+        let n_steps = dt_s.len();
+        let mut two_d = vec![false; n_steps + 1];
+        for k in 0..n_steps {
+            // The step's C-rate from its SoC change: I/C = −ΔSoC·3600/Δt.
+            let c_rate = -(soc[k + 1] - soc[k]) * 3600.0 / dt_s[k];
+            if c_rate < c_rate_near {
+                for b in two_d.iter_mut().take(k + 2).skip(k.saturating_sub(window)) {
+                    *b = true;
+                }
+            }
+        }
+        // The range the run's V_cp covered where it becomes a state.
+        let (lo, hi) = v_cp_v
+            .iter()
+            .zip(&two_d)
+            .filter(|(_, &on)| on)
+            .fold((0.0f64, 0.0f64), |(lo, hi), (&v, _)| (lo.min(v), hi.max(v)));
+        Self {
+            grid: Grid::new(1.5 * lo - 0.01, 1.5 * hi + 0.01, n_vcp.max(2)),
+            two_d,
+            v_cp_v: v_cp_v.to_vec(),
+        }
+    }
+}
+
+/// The polarisation over a step of `dt_s` from `soc`, as [`crate::battery::Cell::step`] has it.
+fn polar_at(pt: &Powertrain<'_>, soc: f64, dt_s: f64) -> Polar {
+    let (r_p, tau_p) = pt.cell.polarisation_at(soc);
+    let a = (-dt_s / tau_p).exp();
+    Polar {
+        a,
+        gain: r_p * (1.0 - a),
+    }
+}
+
+/// `plan`: the second pass, with `V_cp` a state where the plan says and the terminal window of
+/// [`DpParams::vcp_terminal_fraction`]; `None`: the first pass, over the SoC alone with `V_cp = 0`.
+pub(super) fn backward(
+    pt: &Powertrain<'_>,
+    dp: &DpParams,
+    ems: &EmsParams,
+    demand: &WheelDemand,
+    options: &SimOptions,
+    plan: Option<&VcpPlan>,
+) -> Result<CostToGo, SimError> {
+    let eps = options.limits.soc_window_eps;
+    let soc_lo = dp
+        .soc_grid_min
+        .unwrap_or(ems.soc_min - eps + super::SOC_GRID_GUARD);
+    let soc_hi = dp
+        .soc_grid_max
+        .unwrap_or(ems.soc_max + eps - super::SOC_GRID_GUARD);
+    if !(soc_lo < ems.soc_initial && ems.soc_initial < soc_hi) {
+        return Err(SimError::invalid(
+            "dp SoC grid",
+            format!("[{soc_lo}, {soc_hi}]"),
+            format!("a range around ems.soc_initial = {}", ems.soc_initial),
+        ));
+    }
+    let n_soc = dp.n_soc;
+    let grid = Grid::new(soc_lo, soc_hi, n_soc);
+    let n_steps = demand.steps.len();
+    // The V_cp slices of each boundary: the plan's grid where V_cp is a state, else one slice at the
+    // V_cp assumed there.
+    let vcp: Vec<Grid> = (0..=n_steps)
+        .map(|k| match plan {
+            Some(p) if p.two_d[k] => p.grid,
+            Some(p) => {
+                let v = p.v_cp_v[k.min(p.v_cp_v.len() - 1)];
+                Grid::new(v, v, 1)
+            }
+            None => Grid::new(0.0, 0.0, 1),
+        })
+        .collect();
+    let mut offsets = Vec::with_capacity(n_steps + 1);
+    let (mut n_values, mut n_lines) = (0, 0);
+    for g in &vcp {
+        offsets.push((n_values, n_lines));
+        n_values += g.n * n_soc;
+        n_lines += g.n;
+    }
+    let soc_penalty_per_unit = dp.soc_penalty_g_per_pct * 100.0;
+    let fraction = if plan.is_some() {
+        dp.vcp_terminal_fraction
+    } else {
+        dp.terminal_fraction
+    };
+    let half_window = fraction * options.limits.charge_sustaining_eps;
+    let term_lo = (ems.soc_initial - half_window).max(grid.soc0);
+    let term_hi = (ems.soc_initial + half_window).min(grid.last());
+
+    let mut ctg = CostToGo {
+        grid,
+        vcp,
+        offsets,
+        values: vec![0.0; n_values],
+        lo: vec![term_lo; n_steps + 1],
+        hi: vec![term_hi; n_steps + 1],
+        j_lo: vec![0.0; n_lines],
+        j_hi: vec![0.0; n_lines],
+        unmet_g_per_j: dp.unmet_penalty_g_per_kj / 1000.0,
+        c_rate_g_per_j: dp.c_rate_penalty_g_per_kj / 1000.0,
+        soc_penalty_per_unit,
+        n_control: dp.n_control,
+    };
+    // Terminal cost: zero inside the window, the SoC penalty outside (whatever V_cp).
+    let (v_end, _) = ctg.offsets[n_steps];
+    for (i, v) in ctg.values[v_end..].iter_mut().enumerate() {
+        let soc = grid.soc(i % n_soc);
+        *v = soc_penalty_per_unit * (term_lo - soc).max(soc - term_hi).max(0.0);
+    }
+    // The cell on the grid at V_cp = 0 (the whole state of the first pass).
+    let cells: Vec<CellAt> = (0..n_soc)
+        .map(|i| {
+            CellAt::new(
+                pt,
+                &CellState {
+                    soc: grid.soc(i),
+                    v_cp_v: 0.0,
+                },
+            )
+        })
+        .collect();
+    let cell_at = |soc: f64, v_cp_v: f64| CellAt::new(pt, &CellState { soc, v_cp_v });
+
+    let mut candidates = Vec::with_capacity(dp.n_control + 1);
+    let mut gear_pwr = [0.0f64; 16];
+    let mut trq_full_nm = [0.0f64; 16];
+    let mut row = Vec::new();
+    let mut j_lo = Vec::new();
+    let mut j_hi = Vec::new();
+    for k in (0..n_steps).rev() {
+        let step = &demand.steps[k];
+        let here = ctg.vcp[k];
+        let m_here = here.n;
+        let mut avail = pt.availability(step.spd_wheel_rad_s, &mut gear_pwr, &mut trq_full_nm);
+        let kind = engine_candidates(pt, step, dp.n_control, &mut avail, &mut candidates);
+        row.resize(m_here * n_soc, 0.0);
+        j_lo.resize(m_here, 0.0);
+        j_hi.resize(m_here, 0.0);
+        let (lo, hi) = {
+            let problem = ctg.problem(pt, k, kind, &candidates, step.dt_s);
+            // Boundary lines: the lowest SoC from which the most charging candidate still reaches
+            // the next lower line, and the highest from which the most discharging one reaches the
+            // next upper line (fixed point, the SoC change varies little with the SoC; at V_cp = 0).
+            let solve = |target: f64, charge: bool| {
+                let mut soc = target;
+                for _ in 0..4 {
+                    let s = soc.clamp(grid.soc0, grid.last());
+                    soc = target - problem.extreme_dsoc(s, &cell_at(s, 0.0), charge);
+                }
+                soc.clamp(grid.soc0, grid.last())
+            };
+            let lo = solve(problem.next.lo, true);
+            let hi = solve(problem.next.hi, false).max(lo);
+            if plan.is_some() {
+                let (p_lo, p_hi) = (polar_at(pt, lo, step.dt_s), polar_at(pt, hi, step.dt_s));
+                for m in 0..m_here {
+                    let v = here.soc(m);
+                    j_lo[m] = problem.best(lo, v, &cell_at(lo, v), p_lo).0;
+                    j_hi[m] = problem.best(hi, v, &cell_at(hi, v), p_hi).0;
+                }
+                let polars: Vec<Polar> = (0..n_soc).map(|i| polar_at(pt, grid.soc(i), step.dt_s)).collect();
+                row.par_iter_mut()
+                    .with_min_len(16)
+                    .enumerate()
+                    .for_each(|(idx, out)| {
+                        let (m, i) = (idx / n_soc, idx % n_soc);
+                        let (soc, v) = (grid.soc(i), here.soc(m));
+                        *out = problem.best(soc, v, &cell_at(soc, v), polars[i]).0;
+                    });
+            } else {
+                let no_polar = Polar { a: 1.0, gain: 0.0 };
+                j_lo[0] = problem.best(lo, 0.0, &cell_at(lo, 0.0), no_polar).0;
+                j_hi[0] = problem.best(hi, 0.0, &cell_at(hi, 0.0), no_polar).0;
+                row.par_iter_mut()
+                    .with_min_len(16)
+                    .enumerate()
+                    .for_each(|(i, v)| *v = problem.best(grid.soc(i), 0.0, &cells[i], no_polar).0);
+            }
+            (lo, hi)
+        };
+        let (v_at, j_at) = ctg.offsets[k];
+        ctg.values[v_at..v_at + row.len()].copy_from_slice(&row);
+        ctg.lo[k] = lo;
+        ctg.hi[k] = hi;
+        ctg.j_lo[j_at..j_at + m_here].copy_from_slice(&j_lo);
+        ctg.j_hi[j_at..j_at + m_here].copy_from_slice(&j_hi);
+    }
+    Ok(ctg)
+}
+
+/// The forward pass: at each step the candidate that minimises stage cost + cost-to-go from the
+/// actual state of the simulation (its SoC and polarisation voltage).
+pub(super) struct DpPolicy<'a> {
+    pub(super) ctg: &'a CostToGo,
+    pub(super) candidates: Vec<Candidate>,
+    pub(super) chosen_w: Vec<f64>,
+    /// The cell state at the start of each step (SoC, `V_cp`).
+    pub(super) states: Vec<CellState>,
+}
+
+impl Controller for DpPolicy<'_> {
+    fn decide(&mut self, ctx: &mut StepContext<'_, '_>) -> Split {
+        let k = ctx.step_idx;
+        let kind = engine_candidates(
+            ctx.pt,
+            ctx.step,
+            self.ctg.n_control,
+            &mut ctx.avail,
+            &mut self.candidates,
+        );
+        let cell = CellAt::with_limits(ctx.pt, &ctx.st, &ctx.cell_lim);
+        let problem = self.ctg.problem(ctx.pt, k, kind, &self.candidates, ctx.step.dt_s);
+        let polar = if self.ctg.vcp_after(k) {
+            polar_at(ctx.pt, ctx.st.soc, ctx.step.dt_s)
+        } else {
+            Polar { a: 1.0, gain: 0.0 }
+        };
+        let (_, j) = problem.best(ctx.st.soc, ctx.st.v_cp_v, &cell, polar);
+        let request_w = self.candidates[j].pwr_ice_w;
+        self.chosen_w.push(request_w);
+        self.states.push(ctx.st);
+        ctx.split_for_engine_power(request_w)
+    }
+}
