@@ -12,8 +12,10 @@
 //!
 //! **Search.** `engine_min_load_fraction`, when tuned, is the *knob* of charge sustaining: for every
 //! candidate of the other n parameters the inner loop sets it by secant steps on ΔSoC (at most
-//! [`crate::study::KNOB_EVALUATIONS`] runs), so that each candidate is judged by the fuel of a
-//! charge-sustaining run. The budget adapts to n: the archive holds `archive_per_parameter · n`
+//! [`crate::study::KNOB_EVALUATIONS`] runs; [`crate::study::KNOB_EVALUATIONS_POLISH`] for the optimum
+//! and `hevco tune`), so that each candidate is judged by the fuel of a charge-sustaining run. A
+//! design none of whose initial-archive runs meets eq. 22, eq. 23 and the driving power is hopeless
+//! for the vector: its search stops there and the τ search takes over. The budget adapts to n: the archive holds `archive_per_parameter · n`
 //! solutions and the search tries `evaluations_per_parameter · n` candidates for each design of the
 //! outer loop; the optimum and `hevco tune` get the larger `polish_*` budget (the optimum keeps its
 //! control if the polished one is not better). The search starts from the `[ems]` values and from

@@ -9,6 +9,14 @@
 //! designs, e.g. 70 kW / 8 kWh / 60 kW, only τ = 1 s sustains charge), then bisects the sign changes of ΔSoC
 //! between neighbouring τ that meet every other constraint ([`INNER_BRACKET_EVALUATIONS`] runs at
 //! most), and keeps the best objective of all runs.
+//!
+//! **Budget of the vector search** (measured on the default study, five seeds, `hevco optimize
+//! --seed N`): stopping the search of a hopeless design after its initial archive (no run met eq. 22,
+//! eq. 23 and the driving power) left every optimum, cost and fuel unchanged and saved 8–13 % of the
+//! simulations; [`KNOB_EVALUATIONS`] = 3 instead of 4 in the study's per-design searches kept the
+//! optimum's cost on all five seeds (14 833.88 €) with its fuel within the spread of the seeds
+//! (2.970–3.062 against 2.968–3.198 L/100 km) and saved another 10 %. Together: 27 434 → 21 556
+//! simulations (seed 1).
 
 use super::*;
 use crate::control::ControlParam;
@@ -43,8 +51,13 @@ const KNOB_FIRST_STEP: f64 = 0.03;
 /// Where the knob aims ΔSoC, in units of ε₀, once a charge-sustaining run broke another constraint.
 const KNOB_HIGH_TARGET: f64 = 0.8;
 
-/// Largest number of runs per candidate spent on the knob.
-pub const KNOB_EVALUATIONS: usize = 4;
+/// Largest number of runs per candidate spent on the knob in the study's search of each design.
+pub const KNOB_EVALUATIONS: usize = 3;
+
+/// Largest number of runs per candidate spent on the knob when polishing the optimum and in
+/// `hevco tune` (with 3 the HWFET gap of `hevco tune --ice-kw 60 --batt-kwh 15 --em-kw 70` grows from
+/// 2.42 % to 8.2 %).
+pub const KNOB_EVALUATIONS_POLISH: usize = 4;
 
 /// Halvings of one bracket before the next is tried.
 const HALVINGS_PER_BRACKET: usize = 6;
@@ -244,7 +257,18 @@ impl Study {
                 KNOB.get(&s.applied(&self.config.ems))
             });
         let mut knob_best = f64::INFINITY;
+        let knob_evaluations = if polish {
+            KNOB_EVALUATIONS_POLISH
+        } else {
+            KNOB_EVALUATIONS
+        };
         while opt.termination().is_none() {
+            // A hopeless design: no run of the initial archive met eq. 22, eq. 23 and the driving
+            // power (its pack is too small for the cycle's braking whatever the rules do), so the
+            // rest of the vector budget goes unspent and the τ search below takes over.
+            if vector && !tried.is_empty() && !tried.iter().any(|t| t.others_ok) {
+                break;
+            }
             let ants = opt.ask();
             let costs: Vec<f64> = ants
                 .iter()
@@ -277,7 +301,7 @@ impl Study {
                         -KNOB_FIRST_STEP
                     };
                     let mut k1 = (k0 + first).clamp(k_lo, k_hi);
-                    for _ in 1..KNOB_EVALUATIONS {
+                    for _ in 1..knob_evaluations {
                         if t0.ok || !t0.dsoc.is_finite() || k1 == k0 {
                             break;
                         }

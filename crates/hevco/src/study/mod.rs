@@ -75,7 +75,9 @@ mod sequential;
 mod tune;
 mod types;
 
-pub use inner::{TunedControl, INNER_BRACKET_EVALUATIONS, INNER_SCAN_POINTS, KNOB_EVALUATIONS};
+pub use inner::{
+    TunedControl, INNER_BRACKET_EVALUATIONS, INNER_SCAN_POINTS, KNOB_EVALUATIONS, KNOB_EVALUATIONS_POLISH,
+};
 pub use seeds::{derive_seed, design_key, design_seed, mark_cached};
 pub use sequential::Sequential;
 pub use tune::TuneResult;
