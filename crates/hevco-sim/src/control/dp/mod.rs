@@ -44,8 +44,10 @@
 //! −2.985 with friction braking), SoC-only pass 2.7748 and breaks eq. 23 (−3.0047), second pass
 //! 2.8310 / 2.7932 / 2.7522 / 2.7396 / 2.7338 L/100 km on 9 / 17 / 33 / 65 / 129 `V_cp` points, all
 //! within eq. 23; 0.8 / 1.3 / 2.2 / 3.7 / 7.3 s per run (`hevco simulate --ems dp`, machine shared).
-//! Not yet robust: the paper's "before" design (84/9/97) on the HWFET breaks eq. 23 (−3.08) after
-//! the second pass, while the rules have a τ that meets it; so the default stays the hard limit.
+//! Where no control meets eq. 23 under `paper` (the paper's "before" design, 84/9/97, on the HWFET:
+//! the rules break it at every τ of 1 … 1000 s, best −3.135, and after `hevco tune`, −3.1) the DP's
+//! forward run breaks it least (−3.084). The default stays the hard limit: the second pass costs
+//! ≈ 2 s per design on the C-rate edge (33 points), which the study's reference would pay twice.
 //!
 //! **Cell model of the state.** The DP state is the SoC alone: the polarisation voltage of the
 //! Thevenin cell is neglected (`V_cp = 0`), so the current of a cell power `P` is
@@ -152,7 +154,7 @@ pub struct DpParams {
     /// so far). False: the DP solves the formulation of its `EmsParams`: under `paper` regeneration
     /// goes to the pack as the rules have it and eq. 23 is a constraint (penalty
     /// `c_rate_penalty_g_per_kj`, second pass over `V_cp`; see the module docs for what it measures
-    /// and where it is not yet robust).
+    /// and what it costs).
     pub hard_c_rate_limit: bool,
     /// Polarisation-voltage grid points of the second pass (default 33; 0 or 1: no second pass). The
     /// first pass neglects `V_cp`; when its forward run breaks the C-rate limit (which it can under
