@@ -17,10 +17,8 @@ use std::ops::ControlFlow;
 
 use serde::{Deserialize, Serialize};
 
-use hevco_sim::error::SimError;
-
 use crate::config::ObjectiveKind;
-use crate::study::{derive_seed, Study, StudyResult};
+use crate::study::{derive_seed, Study, StudyError, StudyResult};
 
 /// One design on (or near) the front.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -73,7 +71,7 @@ pub struct ParetoResult {
     pub runs: Vec<ParetoRun>,
     /// Simulations in all.
     pub simulations: usize,
-    /// Wall time, s.
+    /// Wall time, s, as the caller measured it (0 from [`pareto`], which reads no clock).
     pub elapsed_s: f64,
 }
 
@@ -135,24 +133,24 @@ pub fn non_dominated(points: &[ParetoPoint]) -> Vec<ParetoPoint> {
     front
 }
 
-/// Runs the ε-constraint sweep with `n_points ≥ 2` runs (see the module docs).
-pub fn pareto<O>(study: &Study, n_points: usize, mut observer: O) -> Result<ParetoResult, SimError>
+/// Runs the ε-constraint sweep with `n_points ≥ 2` runs (see the module docs). Fails with
+/// [`StudyError::NoFeasibleDesign`] when no run found a design that meets every constraint.
+pub fn pareto<O>(study: &Study, n_points: usize, mut observer: O) -> Result<ParetoResult, StudyError>
 where
     O: FnMut(usize, usize) -> ControlFlow<()>,
 {
     if n_points < 2 {
-        return Err(SimError::invalid(
+        return Err(StudyError::Input(hevco_sim::error::SimError::invalid(
             "--points",
             n_points,
             "at least 2 points (the two ends of the front)",
-        ));
+        )));
     }
-    let started = std::time::Instant::now();
     let base = study.config().clone();
     let mut runs = Vec::new();
     let mut candidates = Vec::new();
     let mut simulations = 0;
-    let run = |kind: ObjectiveKind, cap: Option<f64>, idx: usize| -> Result<StudyResult, SimError> {
+    let run = |kind: ObjectiveKind, cap: Option<f64>, idx: usize| -> Result<StudyResult, StudyError> {
         let mut config = base.clone();
         config.objective.kind = kind;
         config.objective.fuel_cap_l_per_100km = cap;
@@ -204,11 +202,7 @@ where
     let strict = non_dominated(&candidates);
     let front = epsilon_filtered(&strict, FUEL_EPSILON_L_PER_100KM);
     let (Some(cost_optimum), Some(fuel_optimum)) = (front.first().copied(), strict.last().copied()) else {
-        return Err(SimError::invalid(
-            "pareto",
-            "no feasible design",
-            "at least one feasible design in the bounds",
-        ));
+        return Err(StudyError::NoFeasibleDesign { search: "pareto" });
     };
     Ok(ParetoResult {
         seed: base.seed,
@@ -219,7 +213,7 @@ where
         candidates,
         runs,
         simulations,
-        elapsed_s: started.elapsed().as_secs_f64(),
+        elapsed_s: 0.0,
     })
 }
 

@@ -19,26 +19,18 @@ use std::path::{Path, PathBuf};
 /// Most lines of code (before the first `#[cfg(test)]`) a source file may have.
 const MAX_LINES: usize = 600;
 
-/// Files over [`MAX_LINES`] today, with their line count as a ratchet: the test fails when one grows,
+/// Files over [`MAX_LINES`], with their line count as a ratchet: the test fails when one grows,
 /// and when one is back under the limit (then delete its row). Lower a number when you shrink a
-/// file. Paths are relative to the workspace root.
-const LONG_FILES: &[(&str, usize)] = &[("crates/hevco-py/src/study.rs", 848)];
+/// file. Paths are relative to the workspace root. None today: keep it so.
+const LONG_FILES: &[(&str, usize)] = &[];
 
 /// The library crates: no terminal, no clock, no files (ARCHITECTURE.md, "Invariants").
 const LIBRARIES: &[&str] = &["hevco-sim", "acor", "hevco"];
 
 /// Library files that must read the wall clock, and why. A file listed here that no longer reads
-/// the clock fails the test: delete its row.
-const CLOCK_READERS: &[(&str, &str)] = &[
-    (
-        "crates/hevco/src/study/driver.rs",
-        "wall time of each outer step and of `finish` (Progress, StudyResult::elapsed_s)",
-    ),
-    (
-        "crates/hevco/src/pareto.rs",
-        "wall time of the ε-constraint runs (ParetoResult::elapsed_s)",
-    ),
-];
+/// the clock fails the test: delete its row. None today: the front-ends measure wall time and pass
+/// it in (`StudyState::elapsed_s`, `ParetoResult::elapsed_s`).
+const CLOCK_READERS: &[(&str, &str)] = &[];
 
 /// Library files and folders (ending in `/`) that may touch files: the exporters. Today every
 /// exporter returns text and the CLI writes it, so none does.

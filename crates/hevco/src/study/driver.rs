@@ -1,16 +1,16 @@
-//! The outer loop as a resumable state machine: [`Study::start`], [`Study::step`] (one batch of outer
-//! candidates, evaluated in parallel), [`Study::run`] / [`Study::resume`] with an observer, and
-//! [`Study::finish`] (the optimum's inner search re-run with recording, before and after, binding).
+//! The two ends of the outer loop: [`Study::start`] (a fresh [`StudyState`]), [`Study::check_state`]
+//! (a saved state belongs to this study) and [`Study::finish`] (the optimum's inner search re-run
+//! with recording, before and after, binding). The loop in between is in `outer.rs`.
 
 use super::*;
 
 impl Study {
     /// Starts a study: the outer optimizer seeded from `config.seed`, nothing evaluated yet.
-    pub fn start(&self) -> Result<StudyState, SimError> {
+    pub fn start(&self) -> Result<StudyState, StudyError> {
         let bounds = self.outer_bounds();
         let params = self.config.outer.to_params();
         let outer = acor::Acor::new(&bounds, &params, self.config.seed)
-            .map_err(|e| SimError::invalid("outer optimizer", e, "valid ACO_R settings"))?;
+            .map_err(|e| StudyError::outer(e, "valid ACO_R settings"))?;
         Ok(StudyState {
             config: self.config.clone(),
             inputs: self.inputs_fingerprint(),
@@ -22,20 +22,18 @@ impl Study {
     }
 
     /// Checks that a saved state belongs to this study (same configuration).
-    pub fn check_state(&self, state: &StudyState) -> Result<(), SimError> {
+    pub fn check_state(&self, state: &StudyState) -> Result<(), StudyError> {
         if state.inputs != self.inputs_fingerprint() {
-            return Err(SimError::invalid(
-                "checkpoint",
-                format!("a study of {}", state.inputs),
-                format!("a checkpoint of this study: {}", self.inputs_fingerprint()),
-            ));
+            return Err(StudyError::ForeignCheckpoint {
+                found: format!("a study of {}", state.inputs),
+                expected: format!("a checkpoint of this study: {}", self.inputs_fingerprint()),
+            });
         }
         if state.config != self.config {
-            return Err(SimError::invalid(
-                "checkpoint",
-                "a study with another configuration",
-                "a checkpoint written by the same configuration, cycle and seed",
-            ));
+            return Err(StudyError::ForeignCheckpoint {
+                found: "a study with another configuration".to_string(),
+                expected: "a checkpoint written by the same configuration, cycle and seed".to_string(),
+            });
         }
         Ok(())
     }
@@ -63,76 +61,10 @@ impl Study {
         )
     }
 
-    /// True when the outer search has finished.
-    pub fn is_done(&self, state: &StudyState) -> bool {
-        state.outer.termination().is_some()
-    }
-
-    /// Runs one outer iteration: asks for a batch, evaluates it in parallel (each with its inner search)
-    /// and tells the costs. Returns the progress.
-    pub fn step(&self, state: &mut StudyState) -> Result<Progress, SimError> {
-        let started = Instant::now();
-        if state.outer.termination().is_none() {
-            let ants = state.outer.ask();
-            let first = state.history.len();
-            let evaluated = self.evaluate_batch(&state.history, first, &ants);
-            let costs: Vec<f64> = evaluated.iter().map(|e| e.objective).collect();
-            state.history.extend(evaluated);
-            state
-                .outer
-                .tell(&costs)
-                .map_err(|e| SimError::invalid("outer optimizer", e, "one cost per ant"))?;
-            if let Some(rec) = state.outer.record() {
-                state.convergence.push(ConvergencePoint {
-                    iteration: rec.iteration,
-                    evaluations: rec.evaluations,
-                    best_objective: rec.best_cost,
-                    archive_spread: rec.archive_spread,
-                });
-            }
-        }
-        state.elapsed_s += started.elapsed().as_secs_f64();
-        let best = best_evaluation(&state.history);
-        Ok(Progress {
-            evaluations: state.history.len(),
-            budget: self.config.outer.max_evaluations,
-            best_objective: best.map_or(f64::INFINITY, |b| b.objective),
-            best: best.map(|b| b.design),
-        })
-    }
-
-    /// Runs the nested co-design. `observer` sees the progress after every outer iteration and may stop
-    /// the run (the best design so far is then reported, marked interrupted).
-    pub fn run<O>(&self, observer: O) -> Result<StudyResult, SimError>
-    where
-        O: FnMut(&Progress) -> ControlFlow<()>,
-    {
-        let mut state = self.start()?;
-        self.resume(&mut state, observer)
-    }
-
-    /// Continues a study from `state` (fresh from [`Study::start`] or restored from a checkpoint) until
-    /// the budget is spent or `observer` stops it.
-    pub fn resume<O>(&self, state: &mut StudyState, mut observer: O) -> Result<StudyResult, SimError>
-    where
-        O: FnMut(&Progress) -> ControlFlow<()>,
-    {
-        self.check_state(state)?;
-        let mut interrupted = false;
-        while !self.is_done(state) {
-            let progress = self.step(state)?;
-            if observer(&progress).is_break() {
-                interrupted = !self.is_done(state);
-                break;
-            }
-        }
-        self.finish(state, interrupted)
-    }
-
     /// Turns a (finished or interrupted) state into the study result: re-runs the optimum's inner
-    /// search with recording, simulates before and after, probes what binds.
-    pub fn finish(&self, state: &StudyState, interrupted: bool) -> Result<StudyResult, SimError> {
-        let started = Instant::now();
+    /// search with recording, simulates before and after, probes what binds. Its `elapsed_s` is the
+    /// state's (the caller adds the time of this call if it measures one).
+    pub fn finish(&self, state: &StudyState, interrupted: bool) -> Result<StudyResult, StudyError> {
         let before = self.before()?;
         let termination = if interrupted {
             "interrupted by the user".to_string()
@@ -149,7 +81,7 @@ impl Study {
             termination,
             interrupted,
         )?;
-        result.elapsed_s = state.elapsed_s + started.elapsed().as_secs_f64();
+        result.elapsed_s = state.elapsed_s;
         Ok(result)
     }
 
@@ -160,13 +92,9 @@ impl Study {
         convergence: Vec<ConvergencePoint>,
         termination: String,
         interrupted: bool,
-    ) -> Result<StudyResult, SimError> {
+    ) -> Result<StudyResult, StudyError> {
         let Some(best) = best_evaluation(&history).cloned() else {
-            return Err(SimError::invalid(
-                "study",
-                "no evaluation",
-                "at least one outer evaluation",
-            ));
+            return Err(StudyError::NoEvaluation);
         };
         // The optimum's control is tuned once more, with recording (and with the larger polish
         // budget when a vector is tuned); it replaces the outer loop's control only when better.

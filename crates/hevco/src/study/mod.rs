@@ -17,9 +17,7 @@
 //! evaluation index (SplitMix64), and a batch is evaluated with rayon in order, so the result is the
 //! same whatever the number of threads.
 
-use std::ops::ControlFlow;
 use std::sync::Arc;
-use std::time::Instant;
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -67,14 +65,17 @@ pub struct Study {
 pub const PENALTY_FUEL_RANGE_L_PER_100KM: f64 = 20.0;
 
 mod driver;
+mod error;
 mod inner;
 mod objective;
+mod outer;
 mod probe;
 mod seeds;
 mod sequential;
 mod tune;
 mod types;
 
+pub use error::StudyError;
 pub use inner::{TunedControl, INNER_BRACKET_EVALUATIONS, INNER_SCAN_POINTS, KNOB_EVALUATIONS};
 pub use seeds::{derive_seed, design_key, design_seed, mark_cached};
 pub use sequential::Sequential;

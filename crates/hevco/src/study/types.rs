@@ -188,7 +188,8 @@ pub struct DpReference {
     pub dp_all_ok: bool,
 }
 
-/// Everything a study produces.
+/// Everything a study produces (`elapsed_s` is the caller's measure: [`Study::finish`] copies the
+/// state's).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StudyResult {
     /// Seed.
@@ -260,7 +261,8 @@ pub struct StudyState {
     pub history: Vec<Evaluation>,
     /// Outer convergence so far.
     pub convergence: Vec<ConvergencePoint>,
-    /// Computing time spent so far, s.
+    /// Wall time spent so far, s, as the caller measured it (the library reads no clock; `hevco
+    /// optimize` and the Python bindings add the time of each run).
     pub elapsed_s: f64,
 }
 
