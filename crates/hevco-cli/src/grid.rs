@@ -2,6 +2,7 @@
 //! pareto` (the cost–fuel front by ε-constraint runs of the study).
 
 use super::*;
+use hevco::study::StudyError;
 use hevco::sweep::{self, GridRange};
 
 #[derive(Debug, Args)]
@@ -111,6 +112,7 @@ pub(crate) fn run_pareto(a: ParetoArgs) -> Result<Outcome> {
     let pool = thread_pool(a.run.threads)?;
     let stop = interrupt_flag();
     let bar = progress_bar(a.run.quiet, a.points, "pareto");
+    let started = std::time::Instant::now();
     let result = pool.install(|| {
         hevco::pareto::pareto(&study, a.points, |done, _| {
             bar.set_position(done as u64);
@@ -122,14 +124,15 @@ pub(crate) fn run_pareto(a: ParetoArgs) -> Result<Outcome> {
         })
     });
     bar.finish_and_clear();
-    let result = match result {
+    let mut result = match result {
         Ok(r) => r,
-        Err(e) if e.to_string().contains("no feasible design") => {
+        Err(StudyError::NoFeasibleDesign { .. }) => {
             output::eprint("no feasible design found: the Pareto front is empty\n");
             return Ok(Outcome::NoFeasible);
         }
         Err(e) => return Err(e.into()),
     };
+    result.elapsed_s = started.elapsed().as_secs_f64();
     staging.write("config.toml", recorded.to_toml_string().as_bytes())?;
     staging.write("pareto.csv", hevco::pareto::pareto_csv(&result).as_bytes())?;
     staging.write("pareto.json", serde_json::to_string_pretty(&result)?.as_bytes())?;

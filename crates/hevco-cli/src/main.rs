@@ -14,11 +14,13 @@ mod grid;
 
 use grid::{run_pareto, run_sweep, ParetoArgs, SweepArgs};
 mod inputs;
+mod optimize;
 mod output;
 mod results;
 mod simulate;
 mod tune;
 
+use optimize::{run_optimize, OptimizeArgs};
 use simulate::SimulateArgs;
 
 use std::io::IsTerminal;
@@ -139,6 +141,8 @@ impl CommonArgs {
             let text = inputs::read_text(&path, "battery map")?;
             config.battery =
                 hevco_sim::maps::battery_from_csv(&text, &path.display().to_string(), &config.battery)?;
+            // Absolute, so that the path means the same file wherever the config is used next.
+            let path = std::path::absolute(&path).unwrap_or(path);
             config.maps.battery = Some(path.display().to_string());
             if self.battery_map.is_some() {
                 config
@@ -187,52 +191,6 @@ impl RunArgs {
         let out = self.out.clone().unwrap_or_else(|| PathBuf::from(default));
         results::Staging::new(&out, spec, self.force)
     }
-}
-
-/// The files of `hevco optimize`'s results folder.
-const OPTIMIZE: results::Spec = results::Spec {
-    command: "optimize",
-    files: &[
-        "config.toml",
-        "result.json",
-        "tables.md",
-        "convergence.csv",
-        "inner_convergence.csv",
-        "history.csv",
-        "trace_before.csv",
-        "trace_after.csv",
-        "figure10_power_soc_crate.svg",
-        "figure11_fuel_cost.svg",
-        "convergence.svg",
-        "report.html",
-    ],
-};
-
-#[derive(Debug, Args)]
-struct OptimizeArgs {
-    #[command(flatten)]
-    common: CommonArgs,
-    #[command(flatten)]
-    run: RunArgs,
-    /// RNG seed (default: the config's, 1).
-    #[arg(long)]
-    seed: Option<u64>,
-    /// Outer (sizing) evaluation budget.
-    #[arg(long)]
-    outer_evaluations: Option<usize>,
-    /// Inner (control) evaluation budget per design.
-    #[arg(long)]
-    inner_evaluations: Option<usize>,
-    /// Print result.json on stdout.
-    #[arg(long)]
-    json: bool,
-    /// Save the whole study state into DIR/state.json after every outer iteration (atomically).
-    #[arg(long, value_name = "DIR")]
-    checkpoint: Option<PathBuf>,
-    /// Continue the study saved in DIR by --checkpoint (and keep checkpointing there). The configuration
-    /// comes from the checkpoint; pass the same --cycle and maps as the first run.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "formulation", "seed", "outer_evaluations", "inner_evaluations"])]
-    resume: Option<PathBuf>,
 }
 
 /// Exit status of a run that completed.
@@ -350,168 +308,4 @@ fn interrupt_flag() -> Arc<AtomicBool> {
     // If a handler is already installed (tests calling twice), keep going without one.
     let _ = ctrlc::set_handler(move || f.store(true, Ordering::SeqCst));
     flag
-}
-
-const STATE_FILE: &str = "state.json";
-
-fn read_checkpoint(dir: &Path) -> Result<StudyState> {
-    let path = dir.join(STATE_FILE);
-    let text = inputs::read_text(&path, "checkpoint")?;
-    serde_json::from_str(&text).map_err(|e| {
-        anyhow::anyhow!(
-            "{}, line {}: not a hevco checkpoint ({e}); allowed: a state.json written by `hevco optimize --checkpoint`",
-            path.display(),
-            e.line()
-        )
-    })
-}
-
-fn run_optimize(a: OptimizeArgs) -> Result<Outcome> {
-    let resumed = match &a.resume {
-        Some(dir) => Some(read_checkpoint(dir)?),
-        None => None,
-    };
-    let mut config = match &resumed {
-        Some(state) => state.config.clone(),
-        None => a.common.load_config()?,
-    };
-    apply_overrides(&mut config, a.seed, a.outer_evaluations, a.inner_evaluations)?;
-    let (study, recorded) = build_study(&a.common, &config)?;
-    let staging = a.run.staging(&OPTIMIZE)?;
-    let checkpoint_dir = a.checkpoint.clone().or_else(|| a.resume.clone());
-    if let Some(dir) = &checkpoint_dir {
-        if !dir.is_dir() {
-            std::fs::create_dir_all(dir)
-                .with_context(|| format!("{}: cannot create the checkpoint folder", dir.display()))?;
-        }
-        // A fresh run replaces a state.json only if it is a hevco checkpoint.
-        let state_file = dir.join(STATE_FILE);
-        if a.resume.is_none() && std::fs::metadata(&state_file).is_ok_and(|m| m.is_file()) {
-            read_checkpoint(dir).context("--checkpoint: hevco replaces only a state.json it wrote")?;
-        }
-    }
-    let mut state = match resumed {
-        Some(state) => {
-            study.check_state(&state)?;
-            state
-        }
-        None => study.start()?,
-    };
-    let pool = thread_pool(a.run.threads)?;
-    let stop = interrupt_flag();
-    let bar = progress_bar(a.run.quiet, config.outer.max_evaluations, "co-design");
-    bar.set_position(state.history.len() as u64);
-    let mut interrupted = false;
-    pool.install(|| -> Result<()> {
-        while !study.is_done(&state) {
-            let p = study.step(&mut state)?;
-            if let Some(dir) = &checkpoint_dir {
-                output::write_file(&dir.join(STATE_FILE), &serde_json::to_vec(&state)?)?;
-            }
-            bar.set_position(p.evaluations as u64);
-            if let Some(b) = p.best {
-                bar.set_message(format!(
-                    "best {:.0} ({:.1} kW, {:.2} kWh, {:.1} kW)",
-                    p.best_objective, b.ice_kw, b.batt_kwh, b.em_kw
-                ));
-            }
-            if stop.load(Ordering::SeqCst) && !study.is_done(&state) {
-                interrupted = true;
-                break;
-            }
-        }
-        Ok(())
-    })?;
-    let result = pool.install(|| study.finish(&state, interrupted))?;
-    bar.finish_and_clear();
-    write_study(&staging, &study, &recorded, &result)?;
-    let dir = staging.commit()?;
-    let tables = study_tables(&study, &result, &config.bounds)?;
-    if a.json {
-        output::print(&format!(
-            "{}\n",
-            serde_json::to_string_pretty(&result_json(&result)?)?
-        ))?;
-    } else {
-        output::print(&format!("{tables}\nresults written to {}/\n", dir.display()))?;
-    }
-    if result.interrupted {
-        output::eprint("interrupted: the results folder holds the best design found so far\n");
-        return Ok(Outcome::Interrupted);
-    }
-    if !result.feasible_found {
-        output::eprint(
-            "no feasible design found: every design evaluated breaks at least one constraint (see tables.md)\n",
-        );
-        return Ok(Outcome::NoFeasible);
-    }
-    Ok(Outcome::Ok)
-}
-
-/// tables.md: the paper's tables, and for ECMS the equivalence factor of the before and after designs
-/// (one more run of each: the study keeps no controller output).
-fn study_tables(study: &Study, result: &StudyResult, bounds: &hevco::config::Bounds) -> Result<String> {
-    let mut tables = report::tables_markdown(result, bounds);
-    if result.controller.strategy == hevco_sim::control::Strategy::Ecms {
-        let s_of = |p: &DesignPoint| -> Result<String> {
-            let run = hevco::simulate::simulate_design(study, p, false)?;
-            Ok(run
-                .report
-                .run
-                .controller
-                .ecms_s
-                .map_or("—".into(), |s| format!("{s:.4}")))
-        };
-        let line = format!(
-            "ECMS equivalence factor s (primary cycle): before {}, after {}.\n\n",
-            s_of(&result.before.design)?,
-            s_of(&result.after.design)?
-        );
-        if let Some(at) = tables.find("## Table 4") {
-            tables.insert_str(at, &line);
-        }
-    }
-    Ok(tables)
-}
-
-/// result.json: the study result without the bulky history (which goes to history.csv).
-fn result_json(result: &StudyResult) -> Result<serde_json::Value> {
-    let mut v = serde_json::to_value(result)?;
-    if let Some(obj) = v.as_object_mut() {
-        obj.remove("history");
-    }
-    Ok(v)
-}
-
-fn write_study(
-    staging: &results::Staging,
-    study: &Study,
-    config: &Config,
-    result: &StudyResult,
-) -> Result<()> {
-    staging.write("config.toml", config.to_toml_string().as_bytes())?;
-    staging.write(
-        "result.json",
-        serde_json::to_string_pretty(&result_json(result)?)?.as_bytes(),
-    )?;
-    let tables = study_tables(study, result, &config.bounds)?;
-    staging.write("tables.md", tables.as_bytes())?;
-    staging.write("convergence.csv", report::convergence_csv(result).as_bytes())?;
-    staging.write(
-        "inner_convergence.csv",
-        report::inner_convergence_csv(result).as_bytes(),
-    )?;
-    staging.write("history.csv", report::history_csv(result).as_bytes())?;
-    let trace_of = |p: &DesignPoint| -> Result<hevco_sim::sim::Trace> {
-        let (_, r) = study.simulate(p, true)?;
-        r.trace.context("the trace was not recorded")
-    };
-    let before = trace_of(&result.before.design)?;
-    let after = trace_of(&result.after.design)?;
-    for (name, trace) in [("trace_before.csv", &before), ("trace_after.csv", &after)] {
-        let mut buf = Vec::new();
-        trace.write_csv(&mut buf).context("formatting a trace")?;
-        staging.write(name, &buf)?;
-    }
-    figures::write_study_figures(staging, config, result, &before, &after, &tables)
 }

@@ -1,0 +1,245 @@
+//! `hevco optimize`: the co-design study on the acor executor (progress bar, checkpoints after
+//! every outer iteration, Ctrl-C), resumable from its checkpoint, and its results folder.
+
+use std::ops::ControlFlow;
+use std::time::Instant;
+
+use acor::{Executor, Observer, Termination};
+
+use super::*;
+
+/// The files of `hevco optimize`'s results folder.
+pub(crate) const OPTIMIZE: results::Spec = results::Spec {
+    command: "optimize",
+    files: &[
+        "config.toml",
+        "result.json",
+        "tables.md",
+        "convergence.csv",
+        "inner_convergence.csv",
+        "history.csv",
+        "trace_before.csv",
+        "trace_after.csv",
+        "figure10_power_soc_crate.svg",
+        "figure11_fuel_cost.svg",
+        "convergence.svg",
+        "report.html",
+    ],
+};
+
+#[derive(Debug, Args)]
+pub(crate) struct OptimizeArgs {
+    #[command(flatten)]
+    common: CommonArgs,
+    #[command(flatten)]
+    run: RunArgs,
+    /// RNG seed (default: the config's, 1).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Outer (sizing) evaluation budget.
+    #[arg(long)]
+    outer_evaluations: Option<usize>,
+    /// Inner (control) evaluation budget per design.
+    #[arg(long)]
+    inner_evaluations: Option<usize>,
+    /// Print result.json on stdout.
+    #[arg(long)]
+    json: bool,
+    /// Save the whole study state into DIR/state.json after every outer iteration (atomically).
+    #[arg(long, value_name = "DIR")]
+    checkpoint: Option<PathBuf>,
+    /// Continue the study saved in DIR by --checkpoint (and keep checkpointing there). The configuration
+    /// comes from the checkpoint; pass the same --cycle and maps as the first run.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "formulation", "seed", "outer_evaluations", "inner_evaluations"])]
+    resume: Option<PathBuf>,
+}
+
+const STATE_FILE: &str = "state.json";
+
+fn read_checkpoint(dir: &Path) -> Result<StudyState> {
+    let path = dir.join(STATE_FILE);
+    let text = inputs::read_text(&path, "checkpoint")?;
+    serde_json::from_str(&text).map_err(|e| {
+        anyhow::anyhow!(
+            "{}, line {}: not a hevco checkpoint ({e}); allowed: a state.json written by `hevco optimize --checkpoint`",
+            path.display(),
+            e.line()
+        )
+    })
+}
+
+pub(crate) fn run_optimize(a: OptimizeArgs) -> Result<Outcome> {
+    let resumed = match &a.resume {
+        Some(dir) => Some(read_checkpoint(dir)?),
+        None => None,
+    };
+    let mut config = match &resumed {
+        Some(state) => state.config.clone(),
+        None => {
+            let mut config = a.common.load_config()?;
+            // The checkpoint keeps this configuration: its files by absolute paths, so that
+            // `--resume` finds them from any folder, as the first run found them.
+            inputs::anchor_paths(&mut config, a.common.config.as_deref());
+            config
+        }
+    };
+    apply_overrides(&mut config, a.seed, a.outer_evaluations, a.inner_evaluations)?;
+    let (study, recorded) = build_study(&a.common, &config)?;
+    let staging = a.run.staging(&OPTIMIZE)?;
+    let checkpoint_dir = a.checkpoint.clone().or_else(|| a.resume.clone());
+    if let Some(dir) = &checkpoint_dir {
+        if !dir.is_dir() {
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("{}: cannot create the checkpoint folder", dir.display()))?;
+        }
+        // A fresh run replaces a state.json only if it is a hevco checkpoint.
+        let state_file = dir.join(STATE_FILE);
+        if a.resume.is_none() && std::fs::metadata(&state_file).is_ok_and(|m| m.is_file()) {
+            read_checkpoint(dir).context("--checkpoint: hevco replaces only a state.json it wrote")?;
+        }
+    }
+    let mut state = match resumed {
+        Some(state) => state,
+        None => study.start()?,
+    };
+    let pool = thread_pool(a.run.threads)?;
+    let stop = interrupt_flag();
+    let bar = progress_bar(a.run.quiet, config.outer.max_evaluations, "co-design");
+    bar.set_position(state.history.len() as u64);
+    // Wall time: that of the earlier runs of the state, plus this one's (the library reads no clock).
+    let (elapsed_before, started) = (state.elapsed_s, Instant::now());
+    let mut progress = ProgressBar(&bar);
+    let mut checkpoint = checkpoint_dir.as_ref().map(|dir| {
+        let path = dir.join(STATE_FILE);
+        move |state: &StudyState, _iteration: usize| -> Result<(), acor::BoxError> {
+            let mut saved = state.clone();
+            saved.elapsed_s = elapsed_before + started.elapsed().as_secs_f64();
+            output::write_file(&path, &serde_json::to_vec(&saved)?).map_err(|e| format!("{e:#}"))?;
+            Ok(())
+        }
+    });
+    let termination = pool.install(|| {
+        let mut executor = Executor::new().observe(&mut progress).stop_when(&stop);
+        if let Some(sink) = checkpoint.as_mut() {
+            executor = executor.checkpoint_every(1, sink);
+        }
+        study.execute(&mut state, &mut executor)
+    })?;
+    let interrupted = termination == Termination::StoppedByCaller && !state.is_done();
+    state.elapsed_s = elapsed_before + started.elapsed().as_secs_f64();
+    let finishing = Instant::now();
+    let mut result = pool.install(|| study.finish(&state, interrupted))?;
+    result.elapsed_s += finishing.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    write_study(&staging, &study, &recorded, &result)?;
+    let dir = staging.commit()?;
+    let tables = study_tables(&study, &result, &config.bounds)?;
+    if a.json {
+        output::print(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&result_json(&result)?)?
+        ))?;
+    } else {
+        output::print(&format!("{tables}\nresults written to {}/\n", dir.display()))?;
+    }
+    if result.interrupted {
+        output::eprint("interrupted: the results folder holds the best design found so far\n");
+        return Ok(Outcome::Interrupted);
+    }
+    if !result.feasible_found {
+        output::eprint(
+            "no feasible design found: every design evaluated breaks at least one constraint (see tables.md)\n",
+        );
+        return Ok(Outcome::NoFeasible);
+    }
+    Ok(Outcome::Ok)
+}
+
+/// The progress bar of a study: outer evaluations so far and the best design.
+struct ProgressBar<'a>(&'a indicatif::ProgressBar);
+
+impl Observer<StudyState> for ProgressBar<'_> {
+    fn on_generation(
+        &mut self,
+        state: &StudyState,
+        _record: &acor::IterationRecord,
+    ) -> Result<ControlFlow<()>, acor::BoxError> {
+        let p = state.progress();
+        self.0.set_position(p.evaluations as u64);
+        if let Some(b) = p.best {
+            self.0.set_message(format!(
+                "best {:.0} ({:.1} kW, {:.2} kWh, {:.1} kW)",
+                p.best_objective, b.ice_kw, b.batt_kwh, b.em_kw
+            ));
+        }
+        Ok(ControlFlow::Continue(()))
+    }
+}
+
+/// tables.md: the paper's tables, and for ECMS the equivalence factor of the before and after designs
+/// (one more run of each: the study keeps no controller output).
+fn study_tables(study: &Study, result: &StudyResult, bounds: &hevco::config::Bounds) -> Result<String> {
+    let mut tables = report::tables_markdown(result, bounds);
+    if result.controller.strategy == hevco_sim::control::Strategy::Ecms {
+        let s_of = |p: &DesignPoint| -> Result<String> {
+            let run = hevco::simulate::simulate_design(study, p, false)?;
+            Ok(run
+                .report
+                .run
+                .controller
+                .ecms_s
+                .map_or("—".into(), |s| format!("{s:.4}")))
+        };
+        let line = format!(
+            "ECMS equivalence factor s (primary cycle): before {}, after {}.\n\n",
+            s_of(&result.before.design)?,
+            s_of(&result.after.design)?
+        );
+        if let Some(at) = tables.find("## Table 4") {
+            tables.insert_str(at, &line);
+        }
+    }
+    Ok(tables)
+}
+
+/// result.json: the study result without the bulky history (which goes to history.csv).
+fn result_json(result: &StudyResult) -> Result<serde_json::Value> {
+    let mut v = serde_json::to_value(result)?;
+    if let Some(obj) = v.as_object_mut() {
+        obj.remove("history");
+    }
+    Ok(v)
+}
+
+fn write_study(
+    staging: &results::Staging,
+    study: &Study,
+    config: &Config,
+    result: &StudyResult,
+) -> Result<()> {
+    staging.write("config.toml", config.to_toml_string().as_bytes())?;
+    staging.write(
+        "result.json",
+        serde_json::to_string_pretty(&result_json(result)?)?.as_bytes(),
+    )?;
+    let tables = study_tables(study, result, &config.bounds)?;
+    staging.write("tables.md", tables.as_bytes())?;
+    staging.write("convergence.csv", report::convergence_csv(result).as_bytes())?;
+    staging.write(
+        "inner_convergence.csv",
+        report::inner_convergence_csv(result).as_bytes(),
+    )?;
+    staging.write("history.csv", report::history_csv(result).as_bytes())?;
+    let trace_of = |p: &DesignPoint| -> Result<hevco_sim::sim::Trace> {
+        let (_, r) = study.simulate(p, true)?;
+        r.trace.context("the trace was not recorded")
+    };
+    let before = trace_of(&result.before.design)?;
+    let after = trace_of(&result.after.design)?;
+    for (name, trace) in [("trace_before.csv", &before), ("trace_after.csv", &after)] {
+        let mut buf = Vec::new();
+        trace.write_csv(&mut buf).context("formatting a trace")?;
+        staging.write(name, &buf)?;
+    }
+    figures::write_study_figures(staging, config, result, &before, &after, &tables)
+}
