@@ -108,6 +108,28 @@ pub fn map_path(flag: Option<&Path>, key: Option<&str>, config_path: Option<&Pat
         .or_else(|| key.map(|k| hevco::config::MapsConfig::resolve(k, config_path.and_then(Path::parent))))
 }
 
+/// Makes the files `config` names (`[maps]`, `[[cycles]]` files) absolute paths, relative ones
+/// resolved against the folder of the configuration file `config_path`, so that the configuration
+/// finds the same files wherever it is used next (a checkpoint's, resumed from another folder).
+pub fn anchor_paths(config: &mut Config, config_path: Option<&Path>) {
+    let dir = config_path.and_then(Path::parent);
+    let anchored = |p: &str| {
+        let p = hevco::config::MapsConfig::resolve(p, dir);
+        std::path::absolute(&p).unwrap_or(p).display().to_string()
+    };
+    let maps = &mut config.maps;
+    for key in [&mut maps.engine, &mut maps.motor, &mut maps.battery] {
+        if let Some(path) = key.as_mut() {
+            *path = anchored(path);
+        }
+    }
+    for entry in &mut config.cycles {
+        if !cycles::is_builtin(&entry.path) {
+            entry.path = anchored(&entry.path);
+        }
+    }
+}
+
 /// `config` as it goes into a results folder: its cycles and maps those the study used, files as
 /// absolute paths, so that `--config results/config.toml` (and `simulate --from`) runs the same study.
 pub fn config_for_results(

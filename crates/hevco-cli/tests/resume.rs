@@ -1,6 +1,8 @@
 //! A long study never loses work: SIGKILL in the middle then `--resume` gives exactly the result of an
 //! uninterrupted run; SIGINT stops cleanly with the best design so far and exit status 130.
 
+mod common;
+
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -135,4 +137,67 @@ fn sigint_stops_after_the_iteration_and_keeps_the_best_so_far() {
         .filter(|n| n.starts_with('.'))
         .collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+/// `[maps]` and `[[cycles]]` files named relative to the config file are found again by `--resume`
+/// from another folder: the checkpoint keeps them by absolute paths (issue 14).
+#[test]
+fn resume_finds_the_configs_relative_maps_and_cycles_from_another_folder() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (sub, other) = (tmp.path().join("sub"), tmp.path().join("other"));
+    std::fs::create_dir(&sub).unwrap();
+    std::fs::create_dir(&other).unwrap();
+    for name in ["engine_si41.toml", "motor_ac75.toml"] {
+        std::fs::copy(common::shared_map(name), sub.join(name)).unwrap();
+    }
+    // a short cycle: up to 15 m/s, cruise, back to a stop
+    let mut cycle = String::from("time_s,speed_mps\n");
+    for t in 0..=120 {
+        let v = (t as f64 * 0.5).min(15.0).min((120 - t) as f64 * 0.5);
+        cycle += &format!("{t},{v}\n");
+    }
+    std::fs::write(sub.join("short.csv"), cycle).unwrap();
+    std::fs::write(
+        sub.join("study.toml"),
+        format!(
+            "{}[maps]\nengine = \"engine_si41.toml\"\nmotor = \"motor_ac75.toml\"\n\
+             [[cycles]]\npath = \"short.csv\"\n",
+            common::SMALL
+        ),
+    )
+    .unwrap();
+    let first = common::hevco(
+        tmp.path(),
+        &[
+            "optimize",
+            "-q",
+            "--config",
+            "sub/study.toml",
+            "--checkpoint",
+            "ck",
+            "--out",
+            "first",
+        ],
+    );
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let resumed = common::hevco(
+        &other,
+        &["optimize", "-q", "--resume", "../ck", "--out", "../resumed"],
+    );
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    assert_eq!(
+        result_without_timing(&tmp.path().join("resumed/result.json")),
+        result_without_timing(&tmp.path().join("first/result.json"))
+    );
+    let config = std::fs::read_to_string(tmp.path().join("resumed/config.toml")).unwrap();
+    let engine = sub.join("engine_si41.toml").display().to_string();
+    assert!(config.contains(&engine), "{config}");
 }
