@@ -261,6 +261,7 @@ class Study:
         cycle: CycleLike = None,
         engine_map: Optional[PathLike] = None,
         motor_map: Optional[PathLike] = None,
+        battery_map: Optional[PathLike] = None,
         seed: Optional[int] = None,
         outer_evaluations: Optional[int] = None,
         inner_evaluations: Optional[int] = None,
@@ -273,6 +274,7 @@ class Study:
         self._core = _hevco.Study(
             engine_map=_map_path(engine_map),
             motor_map=_map_path(motor_map),
+            battery_map=_map_path(battery_map),
             seed=seed,
             outer_evaluations=outer_evaluations,
             inner_evaluations=inner_evaluations,
@@ -396,9 +398,18 @@ class Study:
         state: Optional[StudyState] = None,
         threads: Optional[int] = None,
         progress: Optional[Callable[[dict], Any]] = None,
+        evaluate: Optional[Callable[[int, list], Sequence[Evaluation]]] = None,
+        checkpoint: Optional[Callable[[str], Any]] = None,
     ) -> dict:
-        """Runs the whole study in this process (rayon threads) and returns the full result."""
-        return json.loads(self._core.run(state, threads, progress))
+        """Runs the whole study (from ``state``, continued in place, or a fresh start) on the
+        executor ``hevco optimize`` runs, and returns the full result.
+
+        Each batch is evaluated in this process on ``threads`` threads, or with ``evaluate`` by
+        ``evaluate(first_index, xs)``, which returns the :class:`Evaluation` of each candidate
+        (``first_index + j`` at ``xs[j]``, in any order; :mod:`hevco.ray` sends them to a cluster).
+        ``progress(dict)`` and ``checkpoint(state_json)`` are called after every outer iteration;
+        an exception in ``progress`` (or Ctrl-C) stops the run after that iteration's checkpoint."""
+        return json.loads(self._core.run(state, threads, progress, evaluate, checkpoint))
 
     def grid(self, ice_kw: RangeLike, batt_kwh: RangeLike, em_kw: RangeLike) -> list:
         """The sweep grid in ``hevco sweep``'s order (engine, then battery, then motor)."""
@@ -432,6 +443,7 @@ def simulate(
     dp_soc_points: Optional[int] = None,
     dp_control_points: Optional[int] = None,
     cycle_name: str = "custom",
+    battery_map: Optional[PathLike] = None,
 ) -> SimResult:
     """Simulates one design over a drive cycle, like ``hevco simulate --json``.
 
@@ -442,7 +454,10 @@ def simulate(
     controller and performance requirements apply, as in ``hevco simulate``. ``ems`` chooses the
     controller as ``--ems`` does (default the config's): ``"rule"``, ``"ecms"`` (``ecms_s``) or
     ``"dp"`` (``dp_soc_points``, ``dp_control_points``); an argument of another controller is
-    refused. ``result.summary`` has the same keys and
+    refused. ``battery_map`` is a battery cell table (CSV, as ``--battery-map``: a first-order
+    Thevenin table or ADVISOR's Rint table) that replaces the ``[battery]`` tables (default: the
+    config's ``[maps] battery``, relative to the config file); every function and :class:`Study`
+    take it. ``result.summary`` has the same keys and
     values as the CLI's JSON; ``result.trace`` (with ``trace=True``) converts with
     ``.to_pandas()`` / ``.to_numpy()``.
 
@@ -450,8 +465,8 @@ def simulate(
     >>> r.summary["fuel_l_per_100km"]
     """
     study = Study(
-        config, cycle=cycle, engine_map=engine_map, motor_map=motor_map, cycle_name=cycle_name,
-        _for_simulate=True,
+        config, cycle=cycle, engine_map=engine_map, motor_map=motor_map, battery_map=battery_map,
+        cycle_name=cycle_name, _for_simulate=True,
     )
     return study.simulate(
         design, trace=trace, ems=ems, ecms_s=ecms_s, dp_soc_points=dp_soc_points,
@@ -469,6 +484,7 @@ def optimize(
     inner_evaluations: Optional[int] = None,
     threads: Optional[int] = None,
     progress: Optional[Callable[[dict], Any]] = None,
+    battery_map: Optional[PathLike] = None,
     with_history: bool = False,
     cycle_name: str = "custom",
 ) -> dict:
@@ -484,6 +500,7 @@ def optimize(
         cycle=cycle,
         engine_map=engine_map,
         motor_map=motor_map,
+        battery_map=battery_map,
         seed=seed,
         outer_evaluations=outer_evaluations,
         inner_evaluations=inner_evaluations,
@@ -501,6 +518,7 @@ def tune(
     motor_map: Optional[PathLike] = None,
     seed: Optional[int] = None,
     cycle_name: str = "custom",
+    battery_map: Optional[PathLike] = None,
 ) -> dict:
     """Tunes the controller of one design (the inner loop alone), like ``hevco tune --json``, and
     returns its object: ``control`` (the tuned vector by name), ``fuel_l_per_100km``, ``all_ok``,
@@ -517,8 +535,8 @@ def tune(
     if unknown:
         raise ValueError(f"design: unknown key `{unknown[0]}`; allowed: {', '.join(allowed)}")
     study = Study(
-        config, cycle=cycle, engine_map=engine_map, motor_map=motor_map, seed=seed,
-        cycle_name=cycle_name,
+        config, cycle=cycle, engine_map=engine_map, motor_map=motor_map, battery_map=battery_map,
+        seed=seed, cycle_name=cycle_name,
     )
     return json.loads(_hevco.tune_design(study._core, **design))
 
@@ -534,6 +552,7 @@ def sweep(
     inner_evaluations: Optional[int] = None,
     threads: Optional[int] = None,
     cycle_name: str = "custom",
+    battery_map: Optional[PathLike] = None,
 ) -> list:
     """Evaluates every point of a grid of sizes, each with its own τ search, like ``hevco sweep``.
 
@@ -546,6 +565,7 @@ def sweep(
         cycle=cycle,
         engine_map=engine_map,
         motor_map=motor_map,
+        battery_map=battery_map,
         inner_evaluations=inner_evaluations,
         cycle_name=cycle_name,
     )

@@ -160,6 +160,7 @@ class Study:
         cycles: Sequence[tuple] = (),
         engine_map: Optional[str] = None,
         motor_map: Optional[str] = None,
+        battery_map: Optional[str] = None,
         seed: Optional[int] = None,
         outer_evaluations: Optional[int] = None,
         inner_evaluations: Optional[int] = None,
@@ -205,6 +206,8 @@ class Study:
         state: Optional[StudyState] = None,
         threads: Optional[int] = None,
         progress: Optional[Callable[[dict], Any]] = None,
+        evaluate: Optional[Callable[[int, list[list[float]]], Sequence[Evaluation]]] = None,
+        checkpoint: Optional[Callable[[str], Any]] = None,
     ) -> str: ...
     def grid(self, ice_kw: str, batt_kwh: str, em_kw: str) -> list[list[float]]: ...
     def sweep_point(self, x: list[float], evaluation: Evaluation) -> str: ...

@@ -1,6 +1,7 @@
 """Distributed co-design studies and sweeps on a Ray cluster (Ray Core, the PyPI package ``ray``).
 
-The outer ACO_R's ask/tell runs in the driver (this process); each outer candidate — a whole inner
+The outer loop runs in the driver (this process) on the executor ``hevco optimize`` runs
+(:meth:`hevco.Study.run` with an ``evaluate`` callable); each outer candidate — a whole inner
 τ search, hevco's natural unit of work — is a Ray task running the Rust code on one CPU of any node.
 
 **Synchronous mode** (the only mode): each outer iteration asks for ``[outer] n_ants`` candidates,
@@ -190,6 +191,7 @@ def optimize(
     outer_evaluations: Optional[int] = None,
     inner_evaluations: Optional[int] = None,
     *,
+    battery_map: Optional[hevco.PathLike] = None,
     mode: str = "sync",
     n_ants: Union[None, int, str] = None,
     chunk_size: int = 1,
@@ -231,6 +233,7 @@ def optimize(
         cycle=cycle,
         engine_map=engine_map,
         motor_map=motor_map,
+        battery_map=battery_map,
         seed=seed,
         outer_evaluations=outer_evaluations,
         inner_evaluations=inner_evaluations,
@@ -247,15 +250,17 @@ def optimize(
         state = study.start()
     key, box = _put_study(study)
     options = {"max_retries": max_retries, "retry_exceptions": True}
-    while not study.is_done(state):
-        first, xs = study.ask(state)
-        evaluations = _run_chunks(key, box, _split(first, xs, chunk_size), options, resubmits, _fault)
-        p = study.tell(state, evaluations)
-        if checkpoint is not None:
-            _write_output(os.fspath(checkpoint), state.to_json())
-        if progress is not None:
-            progress(p)
-    result = study.finish(state)
+
+    def evaluate(first: int, xs: list) -> list:
+        return _run_chunks(key, box, _split(first, xs, chunk_size), options, resubmits, _fault)
+
+    def save(text: str) -> None:
+        _write_output(os.fspath(checkpoint), text)
+
+    # The executor of `hevco optimize` runs the loop; the batches go to the cluster.
+    result = study.run(
+        state, progress=progress, evaluate=evaluate, checkpoint=save if checkpoint is not None else None
+    )
     return result if with_history else hevco.result_without_history(result)
 
 
@@ -269,6 +274,7 @@ def sweep(
     motor_map: Optional[hevco.PathLike] = None,
     inner_evaluations: Optional[int] = None,
     *,
+    battery_map: Optional[hevco.PathLike] = None,
     chunk_size: Optional[int] = None,
     max_retries: int = 3,
     resubmits: int = 2,
@@ -283,6 +289,7 @@ def sweep(
         cycle=cycle,
         engine_map=engine_map,
         motor_map=motor_map,
+        battery_map=battery_map,
         inner_evaluations=inner_evaluations,
         cycle_name=cycle_name,
     )
