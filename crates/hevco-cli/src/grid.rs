@@ -14,15 +14,8 @@ pub(crate) struct ParetoArgs {
     /// Runs of the co-design: the two ends of the front and `points − 2` fuel caps in between.
     #[arg(long, default_value_t = 6)]
     points: usize,
-    /// RNG seed (default: the config's, 1).
-    #[arg(long)]
-    seed: Option<u64>,
-    /// Outer (sizing) evaluation budget of each run.
-    #[arg(long)]
-    outer_evaluations: Option<usize>,
-    /// Inner (control) evaluation budget per design.
-    #[arg(long)]
-    inner_evaluations: Option<usize>,
+    #[command(flatten)]
+    study: StudyFlags,
 }
 
 /// The files of `hevco sweep`'s results folder.
@@ -59,7 +52,11 @@ pub(crate) struct SweepArgs {
 
 pub(crate) fn run_sweep(a: SweepArgs) -> Result<Outcome> {
     let mut config = a.common.load_config()?;
-    apply_overrides(&mut config, None, None, a.inner_evaluations)?;
+    let inner = Overrides {
+        inner_evaluations: a.inner_evaluations,
+        ..Overrides::default()
+    };
+    apply_overrides(&mut config, inner)?;
     let ice = GridRange::parse(&a.ice_kw, "--ice-kw")?;
     let batt = GridRange::parse(&a.batt_kwh, "--batt-kwh")?;
     let em = GridRange::parse(&a.em_kw, "--em-kw")?;
@@ -103,7 +100,7 @@ pub(crate) fn run_sweep(a: SweepArgs) -> Result<Outcome> {
 
 pub(crate) fn run_pareto(a: ParetoArgs) -> Result<Outcome> {
     let mut config = a.common.load_config()?;
-    apply_overrides(&mut config, a.seed, a.outer_evaluations, a.inner_evaluations)?;
+    a.study.apply(&mut config)?;
     if !(2..=50).contains(&a.points) {
         anyhow::bail!("--points: got {}; allowed: 2 to 50 runs", a.points);
     }

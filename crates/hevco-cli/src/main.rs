@@ -32,7 +32,7 @@ use std::sync::Arc;
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
 
-use hevco::config::Config;
+use hevco::config::{Config, Overrides};
 use hevco::report;
 use hevco::study::{DesignPoint, Study, StudyResult, StudyState};
 
@@ -234,25 +234,36 @@ fn main() -> ExitCode {
     }
 }
 
-/// Applies the command-line overrides of the seed and budgets, then validates the configuration.
-fn apply_overrides(
-    config: &mut Config,
+/// The seed and budgets of a study (`optimize`, and each run of `pareto`).
+#[derive(Debug, Args)]
+struct StudyFlags {
+    /// RNG seed (default: the config's, 1).
+    #[arg(long)]
     seed: Option<u64>,
+    /// Outer (sizing) evaluation budget (of each run, for pareto).
+    #[arg(long)]
     outer_evaluations: Option<usize>,
+    /// Inner (control) evaluation budget per design.
+    #[arg(long)]
     inner_evaluations: Option<usize>,
-) -> Result<()> {
-    if let Some(seed) = seed {
-        config.seed = seed;
+}
+
+impl StudyFlags {
+    /// Applies the flags to `config` and validates it.
+    fn apply(&self, config: &mut Config) -> Result<()> {
+        let overrides = Overrides {
+            seed: self.seed,
+            outer_evaluations: self.outer_evaluations,
+            inner_evaluations: self.inner_evaluations,
+            outer_n_ants: None,
+        };
+        apply_overrides(config, overrides)
     }
-    if let Some(n) = outer_evaluations {
-        config.outer.max_evaluations = n;
-    }
-    if let Some(n) = inner_evaluations {
-        // τ alone: `[inner] max_evaluations`; a vector: candidates per searched parameter.
-        config.inner.max_evaluations = n;
-        let searched = config.control.tune.len().saturating_sub(1).max(1);
-        config.control.evaluations_per_parameter = n.div_ceil(searched).max(1);
-    }
+}
+
+/// Applies the command-line overrides of the seed and budgets, then validates the configuration.
+fn apply_overrides(config: &mut Config, overrides: Overrides) -> Result<()> {
+    overrides.apply(config);
     config
         .validate()
         .map_err(|e| anyhow::anyhow!("{e} (from the command-line flags)"))

@@ -33,15 +33,8 @@ pub(crate) struct OptimizeArgs {
     common: CommonArgs,
     #[command(flatten)]
     run: RunArgs,
-    /// RNG seed (default: the config's, 1).
-    #[arg(long)]
-    seed: Option<u64>,
-    /// Outer (sizing) evaluation budget.
-    #[arg(long)]
-    outer_evaluations: Option<usize>,
-    /// Inner (control) evaluation budget per design.
-    #[arg(long)]
-    inner_evaluations: Option<usize>,
+    #[command(flatten)]
+    study: StudyFlags,
     /// Print result.json on stdout.
     #[arg(long)]
     json: bool,
@@ -83,7 +76,7 @@ pub(crate) fn run_optimize(a: OptimizeArgs) -> Result<Outcome> {
             config
         }
     };
-    apply_overrides(&mut config, a.seed, a.outer_evaluations, a.inner_evaluations)?;
+    a.study.apply(&mut config)?;
     let (study, recorded) = build_study(&a.common, &config)?;
     let staging = a.run.staging(&OPTIMIZE)?;
     let checkpoint_dir = a.checkpoint.clone().or_else(|| a.resume.clone());

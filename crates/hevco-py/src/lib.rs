@@ -3,8 +3,9 @@
 //! PyO3 bindings of the hevco crates, wrapped by the pure-Python package `hevco`
 //! (`python/hevco/__init__.py`, which users import) and `hevco.ray` (distributed studies):
 //!
-//! - [`study`] — `Study` (inputs read as the CLI reads them), `StudyState` (ask/tell of the outer loop,
-//!   JSON checkpoints), `Evaluation` (one outer candidate, picklable), `simulate` and sweeps;
+//! - [`study`] — `Study` (inputs read as the CLI reads them; `run`, the outer loop on the acor
+//!   executor, with batches evaluated here or by a Python callable; ask/tell), `StudyState` (JSON
+//!   checkpoints), `Evaluation` (one outer candidate, picklable), `simulate` and sweeps;
 //! - [`acor`] — `Acor` (ask/tell ACO_R for any Python objective) and `acor_minimize` (a test function
 //!   run entirely in Rust);
 //! - [`tune`] — `tune_design`: the inner loop alone for one design (`hevco tune --json`);

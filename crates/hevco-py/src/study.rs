@@ -18,6 +18,8 @@ mod outer;
 mod state;
 mod trace;
 
+use std::time::Instant;
+
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use rayon::prelude::*;
@@ -283,10 +285,13 @@ impl Study {
     fn finish(&self, py: Python<'_>, state: &StudyState, interrupted: bool) -> PyResult<String> {
         state.check_not_waiting()?;
         py.allow_threads(|| {
-            let result = self
+            let started = Instant::now();
+            let mut result = self
                 .study
                 .finish(&state.state, interrupted)
                 .map_err(|e| value_error(e.to_string()))?;
+            // The library reads no clock: the time of the finish is measured here.
+            result.elapsed_s += started.elapsed().as_secs_f64();
             to_json(&result)
         })
     }

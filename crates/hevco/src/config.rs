@@ -48,9 +48,11 @@ use hevco_sim::vehicle::{BodyParams, ConverterParams, Design, VehicleConfig};
 
 pub use crate::objective::{FuelBasis, ObjectiveKind};
 pub use maps::MapsConfig;
+pub use overrides::Overrides;
 
 mod hints;
 mod maps;
+mod overrides;
 use crate::optimizer_config::{inner_section, outer_section};
 pub use crate::optimizer_config::{BoundsMode, OptimizerConfig};
 use hints::with_hint;

@@ -4,6 +4,8 @@
 
 use std::path::Path;
 
+use hevco::config::Overrides;
+
 use crate::inputs::{self, ConfigSource, CycleArg, Portable, PortableCycle};
 use crate::value_error;
 use pyo3::PyResult;
@@ -28,49 +30,28 @@ pub(crate) struct StudyArgs {
 
 /// Reads and checks every input of `args` (see the module docs).
 pub(crate) fn portable(args: StudyArgs) -> PyResult<Portable> {
-    let StudyArgs {
-        config_path,
-        config_text,
-        config_source,
-        config_json,
-        cycles,
-        engine_map,
-        motor_map,
-        battery_map,
-        seed,
-        outer_evaluations,
-        inner_evaluations,
-        outer_n_ants,
-        for_simulate,
-    } = args;
-    let source = match (&config_path, config_text, config_json) {
+    let config_path = args.config_path;
+    let source = match (&config_path, args.config_text, args.config_json) {
         (Some(p), None, None) => ConfigSource::Path(p.clone()),
         (None, Some(text), None) => ConfigSource::Text {
             text,
-            source: config_source.unwrap_or_else(|| "configuration string".to_string()),
+            source: args
+                .config_source
+                .unwrap_or_else(|| "configuration string".to_string()),
         },
         (None, None, Some(json)) => ConfigSource::Json(json),
         (None, None, None) => ConfigSource::Default,
         _ => return Err(value_error("config: give one of a path, TOML text or a dict")),
     };
     let mut config = inputs::config(&source).map_err(value_error)?;
-    let overridden = seed.is_some()
-        || outer_evaluations.is_some()
-        || inner_evaluations.is_some()
-        || outer_n_ants.is_some();
-    if let Some(seed) = seed {
-        config.seed = seed;
-    }
-    if let Some(n) = outer_evaluations {
-        config.outer.max_evaluations = n;
-    }
-    if let Some(n) = inner_evaluations {
-        config.inner.max_evaluations = n;
-    }
-    if let Some(n) = outer_n_ants {
-        config.outer.n_ants = n;
-    }
-    if overridden {
+    let overrides = Overrides {
+        seed: args.seed,
+        outer_evaluations: args.outer_evaluations,
+        inner_evaluations: args.inner_evaluations,
+        outer_n_ants: args.outer_n_ants,
+    };
+    overrides.apply(&mut config);
+    if !overrides.is_empty() {
         config
             .validate()
             .map_err(|e| value_error(format!("{e} (from the keyword arguments)")))?;
@@ -82,10 +63,10 @@ pub(crate) fn portable(args: StudyArgs) -> PyResult<Portable> {
             hevco::config::MapsConfig::resolve(k, dir).display().to_string()
         })
     };
-    let engine_map = engine_map.or_else(|| from_config(&config.maps.engine));
-    let motor_map = motor_map.or_else(|| from_config(&config.maps.motor));
-    let battery_given = battery_map.is_some();
-    if let Some(path) = battery_map.or_else(|| from_config(&config.maps.battery)) {
+    let engine_map = args.engine_map.or_else(|| from_config(&config.maps.engine));
+    let motor_map = args.motor_map.or_else(|| from_config(&config.maps.motor));
+    let battery_given = args.battery_map.is_some();
+    if let Some(path) = args.battery_map.or_else(|| from_config(&config.maps.battery)) {
         let text = inputs::read_text(Path::new(&path), "battery map").map_err(value_error)?;
         config.battery = hevco_sim::maps::battery_from_csv(&text, &path, &config.battery)
             .map_err(|e| value_error(e.to_string()))?;
@@ -104,12 +85,13 @@ pub(crate) fn portable(args: StudyArgs) -> PyResult<Portable> {
         Ok((engine_text, motor_text))
     };
     // The CLI's order: `simulate` reads the maps, then its cycles; studies the cycles first.
-    let (cycles, (engine_text, motor_text)) = if for_simulate {
+    let (cycles, (engine_text, motor_text)) = if args.for_simulate {
         let maps = maps()?;
-        let cycles = inputs::simulate_cycles(cycles, &config, config_path.as_deref()).map_err(value_error)?;
+        let cycles =
+            inputs::simulate_cycles(args.cycles, &config, config_path.as_deref()).map_err(value_error)?;
         (cycles, maps)
     } else {
-        let cycles = inputs::cycles(cycles, &config, config_path.as_deref()).map_err(value_error)?;
+        let cycles = inputs::cycles(args.cycles, &config, config_path.as_deref()).map_err(value_error)?;
         (cycles, maps()?)
     };
     Ok(Portable {

@@ -156,7 +156,8 @@ impl Study {
     /// ```
     /// use hevco::{config::Config, study::Study};
     /// let mut config = Config::default();
-    /// (config.outer.max_evaluations, config.inner.max_evaluations) = (12, 10);
+    /// (config.outer.archive_size, config.outer.n_ants, config.outer.max_evaluations) = (6, 2, 12);
+    /// (config.inner.archive_size, config.inner.n_ants, config.inner.max_evaluations) = (4, 2, 8);
     /// let study = Study::new(config, hevco_sim::maps::default_engine_map(),
     ///     hevco_sim::maps::default_motor_map(), hevco_sim::cycle::DriveCycle::nedc())?;
     /// let mut state = study.start()?;
