@@ -249,7 +249,7 @@ class Study:
             study.tell(state, evaluations)
         result = study.finish(state)
 
-    Candidate ``i``'s inner search is seeded from the study seed and ``i`` alone, so the result
+    Each candidate's inner search is seeded from the study seed and its sizes alone, so the result
     equals ``hevco optimize`` with the same seed wherever the candidates ran. A ``Study`` pickles
     (its inputs travel as text and samples), so it can be shipped to workers.
     """

@@ -6,7 +6,7 @@ The outer loop runs in the driver (this process) on the executor ``hevco optimiz
 
 **Synchronous mode** (the only mode): each outer iteration asks for ``[outer] n_ants`` candidates,
 runs them as parallel tasks, waits for all of them and tells the archive. Candidate ``i``'s inner
-search is seeded from the study seed and ``i`` alone, so the result is *identical* to
+search is seeded from the study seed and its sizes alone, so the result is *identical* to
 ``hevco optimize`` with the same seed and config, whatever the cluster size, the scheduling, the
 retries or the order in which tasks finish. To keep a cluster busy, set ``[outer] n_ants`` to its
 number of CPUs (or pass ``n_ants="cluster"``, which does that and records it in the result's

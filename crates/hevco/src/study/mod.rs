@@ -14,8 +14,8 @@
 //! makes any infeasible design dearer than any feasible one within the bounds.
 //!
 //! **Determinism**: each outer candidate's inner search is seeded from the study seed and the candidate's
-//! evaluation index (SplitMix64), and a batch is evaluated with rayon in order, so the result is the
-//! same whatever the number of threads.
+//! sizes (SplitMix64, `seeds.rs`), and a batch is evaluated with rayon in order, so the result is the
+//! same whatever the number of threads; the outer loop runs on the acor executor (`outer.rs`).
 
 use std::sync::Arc;
 
