@@ -114,3 +114,28 @@ fn pareto_front_is_filtered_for_epsilon_dominance_with_the_epsilon_stated() {
         );
     }
 }
+
+/// A Pareto front without a feasible design is exit 1 with its one line (the CLI knows it by
+/// `StudyError::NoFeasibleDesign`, not by the message), and no results folder.
+#[test]
+fn an_empty_pareto_front_exits_1_and_says_so() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("s.toml"),
+        format!("{SMALL}[body]\nmass_kg = 40000\n"),
+    )
+    .unwrap();
+    let out = hevco(
+        dir.path(),
+        &[
+            "pareto", "--config", "s.toml", "--points", "2", "--out", "front", "-q",
+        ],
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("no feasible design found: the Pareto front is empty"),
+        "{stderr}"
+    );
+    assert!(!dir.path().join("front").exists());
+}

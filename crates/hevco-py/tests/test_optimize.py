@@ -62,6 +62,48 @@ def test_checkpoint_resume_is_exact(cli_result, small_config):
     assert without_elapsed(hevco.result_without_history(result)) == without_elapsed(cli_result)
 
 
+def test_run_with_an_evaluator_and_a_checkpoint_equals_cli(cli_result, small_config, cli, tmp_path):
+    # Study.run is the executor of `hevco optimize`; here each batch comes back reversed, as
+    # workers may return it, and every checkpoint is kept
+    study = hevco.Study(small_config, seed=3)
+    firsts, saved = [], []
+
+    def evaluate(first, xs):
+        firsts.append(first)
+        return study.evaluate_batch(first, xs, threads=1)[::-1]
+
+    result = study.run(evaluate=evaluate, checkpoint=saved.append)
+    assert firsts == [0, 6, 8, 10, 12]
+    assert without_elapsed(hevco.result_without_history(result)) == without_elapsed(cli_result)
+    # one checkpoint per outer iteration, the last one the finished state, in the CLI's format
+    assert [hevco.StudyState.from_json(text).evaluations for text in saved] == [6, 8, 10, 12, 14]
+    cli.run("optimize", "--config", small_config, "--seed", "3", "--checkpoint", tmp_path / "ck",
+            "--out", tmp_path / "o", "-q")
+    cli_state = hevco.StudyState.from_json((tmp_path / "ck" / "state.json").read_text())
+    assert [e.to_dict() for e in cli_state.history] == [
+        e.to_dict() for e in hevco.StudyState.from_json(saved[-1]).history
+    ]
+
+
+def test_run_checks_what_the_evaluator_returns(small_config):
+    study = hevco.Study(small_config, seed=3)
+    with pytest.raises(ValueError, match="the candidate asked for"):
+        study.run(evaluate=lambda first, xs: [study.evaluate(first + j, [50.0, 5.0, 60.0]) for j in range(len(xs))])
+    with pytest.raises(ValueError, match="one per candidate"):
+        study.run(evaluate=lambda first, xs: [])
+
+    class Lost(Exception):
+        pass
+
+    def lost(first, xs):
+        raise Lost("worker gone")
+
+    state = study.start()
+    with pytest.raises(Lost, match="worker gone"):
+        study.run(state, evaluate=lost)
+    assert state.evaluations == 0
+
+
 def test_tell_checks_the_batch(small_config):
     study = hevco.Study(small_config, seed=3)
     state = study.start()
