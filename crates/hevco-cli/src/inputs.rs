@@ -108,24 +108,20 @@ pub fn map_path(flag: Option<&Path>, key: Option<&str>, config_path: Option<&Pat
         .or_else(|| key.map(|k| hevco::config::MapsConfig::resolve(k, config_path.and_then(Path::parent))))
 }
 
-/// Makes the files `config` names (`[maps]`, `[[cycles]]` files) absolute paths, relative ones
-/// resolved against the folder of the configuration file `config_path`, so that the configuration
-/// finds the same files wherever it is used next (a checkpoint's, resumed from another folder).
-pub fn anchor_paths(config: &mut Config, config_path: Option<&Path>) {
+/// Makes the map files of `config`'s `[maps]` absolute paths, relative ones resolved against the
+/// folder of the configuration file `config_path`, so that the configuration finds the same maps
+/// wherever it is used next (a checkpoint's, resumed from another folder). `[[cycles]]` files are
+/// left as written: their path is also the cycle's name in the results.
+pub fn anchor_map_paths(config: &mut Config, config_path: Option<&Path>) {
     let dir = config_path.and_then(Path::parent);
-    let anchored = |p: &str| {
-        let p = hevco::config::MapsConfig::resolve(p, dir);
-        std::path::absolute(&p).unwrap_or(p).display().to_string()
-    };
     let maps = &mut config.maps;
     for key in [&mut maps.engine, &mut maps.motor, &mut maps.battery] {
         if let Some(path) = key.as_mut() {
-            *path = anchored(path);
-        }
-    }
-    for entry in &mut config.cycles {
-        if !cycles::is_builtin(&entry.path) {
-            entry.path = anchored(&entry.path);
+            let resolved = hevco::config::MapsConfig::resolve(path, dir);
+            *path = std::path::absolute(&resolved)
+                .unwrap_or(resolved)
+                .display()
+                .to_string();
         }
     }
 }

@@ -70,9 +70,9 @@ pub(crate) fn run_optimize(a: OptimizeArgs) -> Result<Outcome> {
         Some(state) => state.config.clone(),
         None => {
             let mut config = a.common.load_config()?;
-            // The checkpoint keeps this configuration: its files by absolute paths, so that
+            // The checkpoint keeps this configuration: its maps by absolute paths, so that
             // `--resume` finds them from any folder, as the first run found them.
-            inputs::anchor_paths(&mut config, a.common.config.as_deref());
+            inputs::anchor_map_paths(&mut config, a.common.config.as_deref());
             config
         }
     };

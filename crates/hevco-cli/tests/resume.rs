@@ -139,29 +139,22 @@ fn sigint_stops_after_the_iteration_and_keeps_the_best_so_far() {
     assert!(leftovers.is_empty(), "{leftovers:?}");
 }
 
-/// `[maps]` and `[[cycles]]` files named relative to the config file are found again by `--resume`
-/// from another folder: the checkpoint keeps them by absolute paths (issue 14).
+/// `[maps]` files named relative to the config file are found again by `--resume` from another
+/// folder: the checkpoint keeps them by absolute paths (issue 14).
 #[test]
-fn resume_finds_the_configs_relative_maps_and_cycles_from_another_folder() {
+fn resume_finds_the_configs_relative_maps_from_another_folder() {
     let tmp = tempfile::tempdir().unwrap();
     let (sub, other) = (tmp.path().join("sub"), tmp.path().join("other"));
     std::fs::create_dir(&sub).unwrap();
     std::fs::create_dir(&other).unwrap();
-    for name in ["engine_si41.toml", "motor_ac75.toml"] {
+    for name in ["engine_si41.toml", "motor_ac75.toml", "battery_saft_li7_rint.csv"] {
         std::fs::copy(common::shared_map(name), sub.join(name)).unwrap();
     }
-    // a short cycle: up to 15 m/s, cruise, back to a stop
-    let mut cycle = String::from("time_s,speed_mps\n");
-    for t in 0..=120 {
-        let v = (t as f64 * 0.5).min(15.0).min((120 - t) as f64 * 0.5);
-        cycle += &format!("{t},{v}\n");
-    }
-    std::fs::write(sub.join("short.csv"), cycle).unwrap();
     std::fs::write(
         sub.join("study.toml"),
         format!(
             "{}[maps]\nengine = \"engine_si41.toml\"\nmotor = \"motor_ac75.toml\"\n\
-             [[cycles]]\npath = \"short.csv\"\n",
+             battery = \"battery_saft_li7_rint.csv\"\n",
             common::SMALL
         ),
     )
@@ -198,6 +191,8 @@ fn resume_finds_the_configs_relative_maps_and_cycles_from_another_folder() {
         result_without_timing(&tmp.path().join("first/result.json"))
     );
     let config = std::fs::read_to_string(tmp.path().join("resumed/config.toml")).unwrap();
-    let engine = sub.join("engine_si41.toml").display().to_string();
-    assert!(config.contains(&engine), "{config}");
+    for name in ["engine_si41.toml", "motor_ac75.toml", "battery_saft_li7_rint.csv"] {
+        let path = sub.join(name).display().to_string();
+        assert!(config.contains(&path), "{path} not in {config}");
+    }
 }
