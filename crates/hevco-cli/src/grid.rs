@@ -2,6 +2,7 @@
 //! pareto` (the cost–fuel front by ε-constraint runs of the study).
 
 use super::*;
+use hevco::study::StudyError;
 use hevco::sweep::{self, GridRange};
 
 #[derive(Debug, Args)]
@@ -13,15 +14,8 @@ pub(crate) struct ParetoArgs {
     /// Runs of the co-design: the two ends of the front and `points − 2` fuel caps in between.
     #[arg(long, default_value_t = 6)]
     points: usize,
-    /// RNG seed (default: the config's, 1).
-    #[arg(long)]
-    seed: Option<u64>,
-    /// Outer (sizing) evaluation budget of each run.
-    #[arg(long)]
-    outer_evaluations: Option<usize>,
-    /// Inner (control) evaluation budget per design.
-    #[arg(long)]
-    inner_evaluations: Option<usize>,
+    #[command(flatten)]
+    study: StudyFlags,
 }
 
 /// The files of `hevco sweep`'s results folder.
@@ -58,7 +52,11 @@ pub(crate) struct SweepArgs {
 
 pub(crate) fn run_sweep(a: SweepArgs) -> Result<Outcome> {
     let mut config = a.common.load_config()?;
-    apply_overrides(&mut config, None, None, a.inner_evaluations)?;
+    let inner = Overrides {
+        inner_evaluations: a.inner_evaluations,
+        ..Overrides::default()
+    };
+    apply_overrides(&mut config, inner)?;
     let ice = GridRange::parse(&a.ice_kw, "--ice-kw")?;
     let batt = GridRange::parse(&a.batt_kwh, "--batt-kwh")?;
     let em = GridRange::parse(&a.em_kw, "--em-kw")?;
@@ -102,7 +100,7 @@ pub(crate) fn run_sweep(a: SweepArgs) -> Result<Outcome> {
 
 pub(crate) fn run_pareto(a: ParetoArgs) -> Result<Outcome> {
     let mut config = a.common.load_config()?;
-    apply_overrides(&mut config, a.seed, a.outer_evaluations, a.inner_evaluations)?;
+    a.study.apply(&mut config)?;
     if !(2..=50).contains(&a.points) {
         anyhow::bail!("--points: got {}; allowed: 2 to 50 runs", a.points);
     }
@@ -111,6 +109,7 @@ pub(crate) fn run_pareto(a: ParetoArgs) -> Result<Outcome> {
     let pool = thread_pool(a.run.threads)?;
     let stop = interrupt_flag();
     let bar = progress_bar(a.run.quiet, a.points, "pareto");
+    let started = std::time::Instant::now();
     let result = pool.install(|| {
         hevco::pareto::pareto(&study, a.points, |done, _| {
             bar.set_position(done as u64);
@@ -122,14 +121,15 @@ pub(crate) fn run_pareto(a: ParetoArgs) -> Result<Outcome> {
         })
     });
     bar.finish_and_clear();
-    let result = match result {
+    let mut result = match result {
         Ok(r) => r,
-        Err(e) if e.to_string().contains("no feasible design") => {
+        Err(StudyError::NoFeasibleDesign { .. }) => {
             output::eprint("no feasible design found: the Pareto front is empty\n");
             return Ok(Outcome::NoFeasible);
         }
         Err(e) => return Err(e.into()),
     };
+    result.elapsed_s = started.elapsed().as_secs_f64();
     staging.write("config.toml", recorded.to_toml_string().as_bytes())?;
     staging.write("pareto.csv", hevco::pareto::pareto_csv(&result).as_bytes())?;
     staging.write("pareto.json", serde_json::to_string_pretty(&result)?.as_bytes())?;

@@ -108,6 +108,24 @@ pub fn map_path(flag: Option<&Path>, key: Option<&str>, config_path: Option<&Pat
         .or_else(|| key.map(|k| hevco::config::MapsConfig::resolve(k, config_path.and_then(Path::parent))))
 }
 
+/// Makes the map files of `config`'s `[maps]` absolute paths, relative ones resolved against the
+/// folder of the configuration file `config_path`, so that the configuration finds the same maps
+/// wherever it is used next (a checkpoint's, resumed from another folder). `[[cycles]]` files are
+/// left as written: their path is also the cycle's name in the results.
+pub fn anchor_map_paths(config: &mut Config, config_path: Option<&Path>) {
+    let dir = config_path.and_then(Path::parent);
+    let maps = &mut config.maps;
+    for key in [&mut maps.engine, &mut maps.motor, &mut maps.battery] {
+        if let Some(path) = key.as_mut() {
+            let resolved = hevco::config::MapsConfig::resolve(path, dir);
+            *path = std::path::absolute(&resolved)
+                .unwrap_or(resolved)
+                .display()
+                .to_string();
+        }
+    }
+}
+
 /// `config` as it goes into a results folder: its cycles and maps those the study used, files as
 /// absolute paths, so that `--config results/config.toml` (and `simulate --from`) runs the same study.
 pub fn config_for_results(

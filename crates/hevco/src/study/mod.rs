@@ -14,12 +14,10 @@
 //! makes any infeasible design dearer than any feasible one within the bounds.
 //!
 //! **Determinism**: each outer candidate's inner search is seeded from the study seed and the candidate's
-//! evaluation index (SplitMix64), and a batch is evaluated with rayon in order, so the result is the
-//! same whatever the number of threads.
+//! sizes (SplitMix64, `seeds.rs`), and a batch is evaluated with rayon in order, so the result is the
+//! same whatever the number of threads; the outer loop runs on the acor executor (`outer.rs`).
 
-use std::ops::ControlFlow;
 use std::sync::Arc;
-use std::time::Instant;
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -67,14 +65,17 @@ pub struct Study {
 pub const PENALTY_FUEL_RANGE_L_PER_100KM: f64 = 20.0;
 
 mod driver;
+mod error;
 mod inner;
 mod objective;
+mod outer;
 mod probe;
 mod seeds;
 mod sequential;
 mod tune;
 mod types;
 
+pub use error::StudyError;
 pub use inner::{
     TunedControl, INNER_BRACKET_EVALUATIONS, INNER_SCAN_POINTS, KNOB_EVALUATIONS, KNOB_EVALUATIONS_POLISH,
 };
