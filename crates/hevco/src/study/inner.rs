@@ -265,8 +265,9 @@ impl Study {
         while opt.termination().is_none() {
             // A hopeless design: no run of the initial archive met eq. 22, eq. 23 and the driving
             // power (its pack is too small for the cycle's braking whatever the rules do), so the
-            // rest of the vector budget goes unspent and the τ search below takes over.
-            if vector && !tried.is_empty() && !tried.iter().any(|t| t.others_ok) {
+            // rest of the vector budget goes unspent and the τ search below takes over (not when
+            // polishing: the optimum, the sequential baseline's design and `hevco tune` get it all).
+            if vector && !polish && !tried.is_empty() && !tried.iter().any(|t| t.others_ok) {
                 break;
             }
             let ants = opt.ask();

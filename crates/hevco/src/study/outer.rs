@@ -228,19 +228,4 @@ impl Study {
         let interrupted = termination == Termination::StoppedByCaller && !state.is_done();
         self.finish(state, interrupted)
     }
-
-    /// Runs one outer iteration (nothing once the search has finished): asks for a batch,
-    /// evaluates it and tells it. Returns the progress.
-    pub fn step(&self, state: &mut StudyState) -> Result<Progress, StudyError> {
-        if !state.is_done() {
-            let mut once = ProgressObserver(|_: &Progress| ControlFlow::Break(()));
-            self.execute(state, &mut Executor::new().observe(&mut once))?;
-        }
-        Ok(state.progress())
-    }
-
-    /// True when the outer search has finished.
-    pub fn is_done(&self, state: &StudyState) -> bool {
-        state.is_done()
-    }
 }

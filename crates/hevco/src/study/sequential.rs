@@ -26,9 +26,7 @@ impl Study {
         config.control.tune.clear();
         let fixed = self.reconfigured(config)?;
         let mut state = fixed.start()?;
-        while !fixed.is_done(&state) {
-            fixed.step(&mut state)?;
-        }
+        fixed.execute(&mut state, &mut acor::Executor::new())?;
         let Some(best) = best_evaluation(&state.history).cloned() else {
             return Err(SimError::invalid(
                 "sequential baseline",
