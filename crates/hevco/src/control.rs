@@ -160,6 +160,12 @@ pub struct ControlConfig {
     /// The parameters the inner loop tunes (τ must be one of them); the rest keep their `[ems]` value.
     /// Empty: no inner loop, the rules run with the `[ems]` values.
     pub tune: Vec<ControlParam>,
+    /// Bounds of τ in the vector search, s (default: `[bounds] tau_s`, 1–1000 s, the τ-alone
+    /// search's). Below the 1 s step the filter of eq. 13 passes nearly all of a step's change
+    /// (α = 1 − e^(−Δt/τ) = 0.63 at τ = 1 s, 0.99995 at 0.1 s). The default study's tuned τ sits on
+    /// the 1 s bound; `[0.1, 1000]` lowers the optimum's fuel by 2 % (README, "Controller co-design")
+    /// but was not made the default (it raised one `hevco tune` gap above 5 %).
+    pub tau_s: Option<[f64; 2]>,
     /// Bounds of `engine_on_fraction` (0–0.6).
     pub engine_on_fraction: [f64; 2],
     /// Bounds of `engine_min_load_fraction` (0–0.6).
@@ -238,6 +244,7 @@ impl Default for ControlConfig {
                 ControlParam::ChargeTriggerSoc,
                 ControlParam::ChargeCRate,
             ],
+            tau_s: None,
             engine_on_fraction: [0.0, 0.6],
             engine_min_load_fraction: [0.0, 0.6],
             engine_max_load_fraction: [0.3, 1.0],
@@ -270,10 +277,11 @@ impl ControlConfig {
         }
     }
 
-    /// The bounds of a parameter other than τ (τ's are `[bounds] tau_s`).
+    /// The bounds of a parameter in the vector search (τ's: `None` when `[bounds] tau_s` applies, as
+    /// it always does for τ alone).
     pub fn bounds(&self, param: ControlParam) -> Option<[f64; 2]> {
         match param {
-            ControlParam::TauS => None,
+            ControlParam::TauS => self.tau_s,
             ControlParam::EngineOnFraction => Some(self.engine_on_fraction),
             ControlParam::EngineMinLoadFraction => Some(self.engine_min_load_fraction),
             ControlParam::EngineMaxLoadFraction => Some(self.engine_max_load_fraction),

@@ -83,7 +83,7 @@ fn default_study_keeps_the_cost_optimum_and_cuts_its_fuel_and_beats_the_sequenti
         .unwrap();
     assert!(r.after.all_ok);
     // Tuning more never loses a design τ alone keeps: the same cost optimum as the paper's loop
-    // (the C-rate edge of the battery, 7.27 kWh), with less fuel (2.974 against 3.193 L/100 km).
+    // (the C-rate edge of the battery, 7.27 kWh), with less fuel (2.976 against 3.193 L/100 km).
     assert_eq!(r.after.cost_eur, 14833.884328661352);
     assert!(
         r.after.fuel_l_per_100km < 0.95 * 3.1934484416546205,
@@ -91,9 +91,9 @@ fn default_study_keeps_the_cost_optimum_and_cuts_its_fuel_and_beats_the_sequenti
         r.after.fuel_l_per_100km
     );
     // At that edge the rules must end high in the charge band so that the last braking stays
-    // within −3 C; DP may send that braking to the friction brakes: measured gap 9.73 %.
+    // within −3 C; DP may send that braking to the friction brakes: measured gap 9.79 %.
     let gap = r.dp_reference.unwrap().gap_pct;
-    assert!(gap <= 9.8, "gap {gap:.2} % (measured 9.73 %)");
+    assert!(gap <= 9.8, "gap {gap:.2} % (measured 9.79 %)");
     let c_rate = r.margins_after.iter().find(|m| m.id == "c_rate").unwrap();
     assert!(c_rate.margin >= 0.0 && c_rate.margin < 1e-3, "{c_rate:?}");
     let seq = r.sequential.expect("the sequential baseline runs by default");
@@ -118,6 +118,36 @@ fn one_step_off_the_c_rate_edge_the_tuned_rules_are_within_five_percent_of_dp() 
 }
 
 #[test]
+fn a_wider_tau_bound_reaches_below_one_second_and_saves_fuel_at_the_optimum() {
+    // The default study's tuned τ sits on the 1 s bound of `[bounds] tau_s`; `[control] tau_s`
+    // widens it for the vector search alone. Measured at the optimum's design (30 / 7.268 / 50):
+    // 2.9755 L/100 km with τ = 1.03 s, 2.9138 with τ = 0.217 s.
+    let edge = Design {
+        ice_kw: 30.0,
+        batt_kwh: 7.268111989491755,
+        em_kw: 50.0,
+    };
+    let narrow = study(Config::default(), DriveCycle::nedc()).tune(edge).unwrap();
+    let mut config = Config::default();
+    config.control.tau_s = Some([0.1, 1000.0]);
+    let wide = study(config, DriveCycle::nedc()).tune(edge).unwrap();
+    assert!(narrow.all_ok && wide.all_ok);
+    let tau = |r: &hevco::study::TuneResult| r.control["tau_s"];
+    assert!(
+        tau(&narrow) >= 1.0 && tau(&wide) < 1.0,
+        "{} {}",
+        tau(&narrow),
+        tau(&wide)
+    );
+    assert!(
+        wide.fuel_l_per_100km < 0.985 * narrow.fuel_l_per_100km,
+        "{} vs {} (measured −2.1 %)",
+        wide.fuel_l_per_100km,
+        narrow.fuel_l_per_100km
+    );
+}
+
+#[test]
 fn tune_rejects_a_vector_without_tau_and_bounds_outside_ems() {
     let mut config = Config::default();
     config.control.tune = vec![hevco::control::ControlParam::EngineOnFraction];
@@ -127,4 +157,8 @@ fn tune_rejects_a_vector_without_tau_and_bounds_outside_ems() {
     config.control.charge_trigger_soc = [0.6, 0.85];
     let e = config.validate().unwrap_err().to_string();
     assert!(e.contains("control.charge_trigger_soc"), "{e}");
+    let mut config = Config::default();
+    config.control.tau_s = Some([0.0, 1000.0]);
+    let e = config.validate().unwrap_err().to_string();
+    assert!(e.contains("control.tau_s"), "{e}");
 }

@@ -91,7 +91,10 @@ impl Study {
 
     /// The search space of the inner loop: the tuned rule parameters after log₁₀ τ, with bounds.
     fn control_space(&self) -> Vec<(ControlParam, f64, f64)> {
-        let [lo, hi] = self.config.bounds.tau_s;
+        let [lo, hi] = match self.config.control.bounds(ControlParam::TauS) {
+            Some(b) if self.config.control.is_vector() => b,
+            _ => self.config.bounds.tau_s,
+        };
         let mut space = vec![(ControlParam::TauS, lo.log10(), hi.log10())];
         for p in self.config.control.tuned_rules() {
             let [lo, hi] = self.config.control.bounds(p).unwrap_or([0.0, 0.0]);
