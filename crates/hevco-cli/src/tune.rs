@@ -53,8 +53,8 @@ pub(crate) fn run_tune(a: TuneArgs) -> Result<Outcome> {
         }
         if let Some(dp) = &r.dp_reference {
             text += &format!(
-                "DP on the same design: {:.3} L/100 km; the tuned rules burn {:.1} % more\n",
-                dp.fuel_l_per_100km_dp, dp.gap_pct
+                "DP on the same design: {:.3} L/100 km; the tuned rules burn {:.1} % more ({:.1} % charge-corrected)\n",
+                dp.fuel_l_per_100km_dp, dp.gap_pct, dp.gap_pct_corrected
             );
         }
         output::print(&text)?;

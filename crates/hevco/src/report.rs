@@ -447,11 +447,19 @@ pub fn tables_markdown(result: &StudyResult, bounds: &Bounds) -> String {
     if let Some(d) = &result.dp_reference {
         let _ = writeln!(
             t,
-            "Controller vs the global optimum (dynamic programming, same design and models, {}): {:.3} L/100 km against {:.3} L/100 km for DP, {:.1} % above the fuel lower bound{}.\n",
+            "Controller vs the global optimum (dynamic programming, same design and models, {}, {}): {:.3} L/100 km against {:.3} L/100 km for DP, {:.1} % above the fuel lower bound; charge-corrected {:.3} against {:.3}, {:.1} %{}.\n",
             result.cycle.split(" + ").next().unwrap_or(""),
+            if d.dp_hard_c_rate_limit {
+                "eq. 23 a hard limit on the DP"
+            } else {
+                "the DP under the study's formulation"
+            },
             d.fuel_l_per_100km_controller,
             d.fuel_l_per_100km_dp,
             d.gap_pct,
+            d.fuel_l_per_100km_controller_corrected,
+            d.fuel_l_per_100km_dp_corrected,
+            d.gap_pct_corrected,
             if d.dp_all_ok { "" } else { " (the DP run breaks a constraint)" }
         );
     }

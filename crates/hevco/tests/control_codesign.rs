@@ -92,8 +92,17 @@ fn default_study_keeps_the_cost_optimum_and_cuts_its_fuel_and_beats_the_sequenti
     );
     // At that edge the rules must end high in the charge band so that the last braking stays
     // within −3 C; DP may send that braking to the friction brakes: measured gap 9.79 %.
-    let gap = r.dp_reference.unwrap().gap_pct;
+    let dp = r.dp_reference.unwrap();
+    let gap = dp.gap_pct;
     assert!(gap <= 9.8, "gap {gap:.2} % (measured 9.79 %)");
+    // The rules end high in the charge band (+0.26 %), the DP low (−0.15 %): at equal stored energy
+    // (charge-corrected fuel) the gap is 6.04 %.
+    assert!(dp.dp_hard_c_rate_limit);
+    assert!(
+        dp.gap_pct_corrected < gap && dp.gap_pct_corrected <= 6.1,
+        "charge-corrected gap {:.2} % (measured 6.04 %)",
+        dp.gap_pct_corrected
+    );
     let c_rate = r.margins_after.iter().find(|m| m.id == "c_rate").unwrap();
     assert!(c_rate.margin >= 0.0 && c_rate.margin < 1e-3, "{c_rate:?}");
     let seq = r.sequential.expect("the sequential baseline runs by default");

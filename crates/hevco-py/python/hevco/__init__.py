@@ -522,7 +522,7 @@ def tune(
 ) -> dict:
     """Tunes the controller of one design (the inner loop alone), like ``hevco tune --json``, and
     returns its object: ``control`` (the tuned vector by name), ``fuel_l_per_100km``, ``all_ok``,
-    ``constraints``, ``margins``, ``dp_reference`` (``fuel_l_per_100km_dp``, ``gap_pct``) and the
+    ``constraints``, ``margins``, ``dp_reference`` (``fuel_l_per_100km_dp``, ``gap_pct``, ``gap_pct_corrected``) and the
     full ``outcome``. ``design`` has any of ``ice_kw``, ``batt_kwh``, ``em_kw`` (missing keys: the
     config's design); ``cycle`` as for :func:`optimize` (a mix is tuned as a study tunes it).
 

@@ -76,8 +76,14 @@ pub(super) fn codesign_markdown(result: &StudyResult) -> String {
         yes(q.all_ok),
         yes(a.all_ok)
     );
-    let gap =
-        |d: Option<&crate::study::DpReference>| d.map_or("—".to_owned(), |d| format!("{:.1} %", d.gap_pct));
+    let gap = |d: Option<&crate::study::DpReference>| {
+        d.map_or("—".to_owned(), |d| {
+            format!(
+                "{:.1} % ({:.1} % charge-corrected)",
+                d.gap_pct, d.gap_pct_corrected
+            )
+        })
+    };
     let _ = writeln!(
         t,
         "| Fuel above DP on the same design | — | {} | {} |\n",

@@ -23,13 +23,24 @@ impl Study {
             &self.options(false),
         )
         .ok()?;
-        let dp = run.result.summary.fuel_l_per_100km;
-        let own = outcome.summary.fuel_l_per_100km;
+        let gap = |own: f64, dp: f64| if dp > 0.0 { (own - dp) / dp * 100.0 } else { 0.0 };
+        let (dp, dp_corrected) = (
+            run.result.summary.fuel_l_per_100km,
+            run.result.summary.fuel_l_per_100km_corrected,
+        );
+        let (own, own_corrected) = (
+            outcome.summary.fuel_l_per_100km,
+            outcome.summary.fuel_l_per_100km_corrected,
+        );
         Some(DpReference {
             fuel_l_per_100km_controller: own,
             fuel_l_per_100km_dp: dp,
-            gap_pct: if dp > 0.0 { (own - dp) / dp * 100.0 } else { 0.0 },
+            gap_pct: gap(own, dp),
             dp_all_ok: run.result.summary.constraints.all_ok(),
+            fuel_l_per_100km_controller_corrected: own_corrected,
+            fuel_l_per_100km_dp_corrected: dp_corrected,
+            gap_pct_corrected: gap(own_corrected, dp_corrected),
+            dp_hard_c_rate_limit: strategy.dp.hard_c_rate_limit,
         })
     }
 

@@ -186,6 +186,22 @@ pub struct DpReference {
     pub gap_pct: f64,
     /// The DP run satisfies every constraint.
     pub dp_all_ok: bool,
+    /// Charge-corrected fuel of the controller (the net change of battery energy converted to fuel
+    /// at the run's mean engine efficiency), L/100 km.
+    #[serde(default)]
+    pub fuel_l_per_100km_controller_corrected: f64,
+    /// Charge-corrected fuel of the DP run, L/100 km.
+    #[serde(default)]
+    pub fuel_l_per_100km_dp_corrected: f64,
+    /// The gap on charge-corrected fuel, %: the two runs end at different SoC within the
+    /// charge-sustaining band (the rules at the C-rate edge high in it, the DP low), and this
+    /// compares them at equal stored energy.
+    #[serde(default)]
+    pub gap_pct_corrected: f64,
+    /// The DP took eq. 23 as a hard limit (`[controller.dp] hard_c_rate_limit`, default true);
+    /// false: it solved the study's formulation.
+    #[serde(default)]
+    pub dp_hard_c_rate_limit: bool,
 }
 
 /// Everything a study produces (`elapsed_s` is the caller's measure: [`Study::finish`] copies the
