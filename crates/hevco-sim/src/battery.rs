@@ -498,6 +498,31 @@ mod tests {
     }
 
     #[test]
+    fn a_full_cell_takes_no_charge_and_a_nearly_full_one_takes_what_the_voltage_allows() {
+        // Below the top of the tables the charging limit is the voltage limit,
+        // I = (E − V_max)/R_int < 0 (Table 2's cell: OCV 4.05 V at SoC 1 against V_max 4.15 V), so
+        // P = E·I − R·I²; at SoC 1 the cell is full and takes nothing, whatever the voltage.
+        let c = cell();
+        let v_max = c.params().max_voltage_v;
+        let limit = |soc: f64| {
+            let (e, r) = (c.ocv_v(soc), c.r_int_ohm(soc));
+            c.pwr_min_with_floor(soc, e, r, 1.0 / r, f64::NEG_INFINITY)
+        };
+        let soc = 1.0 - 1e-9;
+        let (e, r) = (c.ocv_v(soc), c.r_int_ohm(soc));
+        assert!(e < v_max);
+        let i = (e - v_max) / r;
+        let want = e * i - r * i * i;
+        assert!(want < -100.0, "{want}");
+        assert!(
+            (limit(soc) - want).abs() < 1e-9 * want.abs(),
+            "{} vs {want}",
+            limit(soc)
+        );
+        assert_eq!(limit(1.0), 0.0);
+    }
+
+    #[test]
     fn default_ocv_averages_nominal_voltage() {
         let c = cell();
         let mean = (0..=1000).map(|i| c.ocv_v(i as f64 / 1000.0)).sum::<f64>() / 1001.0;

@@ -274,6 +274,17 @@ mod tests {
     }
 
     #[test]
+    fn peak_efficiency_is_the_best_breakpoint_within_the_full_load_curve() {
+        // ω·T/(ṁ·LHV) at the breakpoints of `hand_map` with 0 < T ≤ T_max(ω): (100, 30) 3000/(0.5·LHV)
+        // = 0.1408; (300, 30), (300, 60) and (500, 30) all 0.1761 (9000/1.2 = 18000/2.4 = 15000/2.0 =
+        // 7500 W per g/s). Left out: T = 0, and (100, 60), (500, 60) above the full-load torque
+        // (50 and 40 N·m), although (500, 60) would give 30000/(3.8·LHV) = 0.1853.
+        let lhv = 42_600.0;
+        let peak = hand_map().peak_efficiency();
+        assert!((peak - 7500.0 / lhv).abs() < 1e-12, "{peak}");
+    }
+
+    #[test]
     fn rated_power_is_the_largest_breakpoint_power() {
         let map = hand_map();
         assert_eq!(map.rated_power_w(), 20_000.0);

@@ -165,3 +165,27 @@ pub(crate) fn check_efficiency(location: &str, value: f64) -> Result<f64, SimErr
         ))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_efficiency_is_in_the_half_open_interval_from_zero_to_one() {
+        // A stage passes a fraction of its input: 0 passes nothing (every loss would be infinite
+        // under the β convention's division), above 1 it would make energy.
+        for bad in [0.0, -0.5, 1.0 + f64::EPSILON, f64::NAN, f64::INFINITY] {
+            assert!(check_efficiency("e", bad).is_err(), "{bad} accepted");
+        }
+        for good in [f64::MIN_POSITIVE, 0.5, 1.0] {
+            assert_eq!(check_efficiency("e", good).ok(), Some(good));
+        }
+        let msg = check_efficiency("transmission.gearbox_efficiency", 0.0)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            msg.contains("transmission.gearbox_efficiency") && msg.contains("(0, 1]"),
+            "{msg}"
+        );
+    }
+}

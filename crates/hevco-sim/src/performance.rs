@@ -197,6 +197,39 @@ mod tests {
     }
 
     #[test]
+    fn at_exactly_its_highest_speed_the_engine_still_gives_full_load() {
+        // The full-load curve includes its last breakpoint: in top gear at exactly ω_max (a speed
+        // found bit for bit) the force is T_max(ω_max)·G·G_fd·η_gb/R_w, every lower gear being over
+        // speed; one ulp faster, nothing.
+        let v = vehicle(84.0, 9.0, 97.0);
+        let tx = &v.config.transmission;
+        let r_w = v.config.body.wheel_radius_m;
+        let ratio = tx.overall_ratio(tx.gear_ratios.len() - 1);
+        let w_max = v.engine.map().max_speed_rad_s();
+        let mut v_mps = w_max * r_w / ratio;
+        for _ in 0..64 {
+            let w = v_mps * ratio / r_w;
+            if w == w_max {
+                break;
+            }
+            v_mps = if w < w_max {
+                v_mps.next_up()
+            } else {
+                v_mps.next_down()
+            };
+        }
+        assert_eq!(v_mps * ratio / r_w, w_max, "no speed gives ω_max exactly");
+        let want = v.engine.max_torque_nm(w_max) * ratio * tx.gearbox_efficiency / r_w;
+        assert!(want > 0.0);
+        assert_eq!(engine_force_n(&v, v_mps), want);
+        let mut faster = v_mps.next_up();
+        while faster * ratio / r_w <= w_max {
+            faster = faster.next_up();
+        }
+        assert_eq!(engine_force_n(&v, faster), 0.0);
+    }
+
+    #[test]
     fn bigger_components_are_quicker() {
         let small = performance(&vehicle(30.0, 3.0, 50.0), 0.8, 88.5);
         let big = performance(&vehicle(120.0, 20.0, 120.0), 0.8, 88.5);

@@ -344,3 +344,36 @@ impl<'a> Powertrain<'a> {
         (pwr_min_w, pwr_max_w)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::maps::{default_engine_map, default_motor_map};
+    use crate::vehicle::{Design, VehicleConfig};
+
+    #[test]
+    fn no_gear_offers_power_once_every_gear_would_overspeed_the_engine() {
+        // Top gear turns the engine at ω_wheel·G_top·G_fd; above ω_max in top gear every lower gear
+        // is faster still, so no gear offers power and the engine cannot serve.
+        let v = Vehicle::new(
+            &VehicleConfig::default(),
+            default_engine_map(),
+            default_motor_map(),
+            Design::PAPER_BEFORE,
+        )
+        .unwrap();
+        let pt = Powertrain::new(&v, Formulation::Paper);
+        let tx = &v.config.transmission;
+        let top = tx.gear_ratios.len() - 1;
+        let w_edge = v.engine.map().max_speed_rad_s() / tx.overall_ratio(top);
+        let availability = |w_wheel: f64| {
+            let (mut gear_pwr, mut trq_full_nm) = ([0.0; 16], [0.0; 16]);
+            let mut a = pt.availability(w_wheel, &mut gear_pwr, &mut trq_full_nm);
+            (a.has_power(), a.max_power_w())
+        };
+        let (has, pwr_w) = availability(0.999 * w_edge);
+        assert!(has && pwr_w > 0.0, "just below the edge: {has} {pwr_w}");
+        assert_eq!(availability(1.001 * w_edge), (false, 0.0));
+        assert_eq!(availability(0.0), (false, 0.0));
+    }
+}

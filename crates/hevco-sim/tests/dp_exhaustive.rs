@@ -20,6 +20,7 @@
 
 mod common;
 
+use common::{full_load_wheel_power_w, tiny_demand};
 use hevco_sim::dp::{dp_optimal, DpParams, DpRun};
 use hevco_sim::ems::EmsParams;
 use hevco_sim::maps::{default_engine_map, default_motor_map};
@@ -46,47 +47,6 @@ fn vehicle(design: Design, tiny_rp: bool) -> Vehicle {
         }
     }
     Vehicle::new(&config, default_engine_map(), default_motor_map(), design).expect("valid design")
-}
-
-/// A wheel demand of 1 s steps at the given speeds (m/s) and wheel powers (W).
-fn tiny_demand(vehicle: &Vehicle, steps: &[(f64, f64)]) -> WheelDemand {
-    let r_w = vehicle.config.body.wheel_radius_m;
-    let steps: Vec<DemandStep> = steps
-        .iter()
-        .map(|&(speed_mps, pwr_wheel_w)| DemandStep {
-            dt_s: 1.0,
-            speed_mps,
-            speed_mean_mps: speed_mps,
-            spd_wheel_rad_s: speed_mps / r_w,
-            pwr_wheel_w,
-        })
-        .collect();
-    let n = steps.len();
-    WheelDemand {
-        cycle_name: "tiny".into(),
-        distance_m: steps.iter().map(|s| s.speed_mps * s.dt_s).sum(),
-        duration_s: n as f64,
-        steps,
-        time_s: (1..=n).map(|i| i as f64).collect(),
-    }
-}
-
-/// The engine's full-load wheel power at wheel speed `w_wheel`, W: the best gear whose engine speed
-/// `ω_w·G·G_fd` is within the engine's range (held at idle by the slipping clutch below it),
-/// `T_max(max(ω, ω_idle))·ω·η_gb`.
-fn full_load_wheel_power_w(vehicle: &Vehicle, w_wheel: f64) -> f64 {
-    let tx = &vehicle.config.transmission;
-    let engine = &vehicle.engine;
-    (0..tx.gear_ratios.len())
-        .map(|k| {
-            let w_in = w_wheel * tx.overall_ratio(k);
-            if w_in > engine.map().max_speed_rad_s() {
-                0.0
-            } else {
-                engine.max_torque_nm(w_in.max(engine.map().idle_speed_rad_s())) * w_in * tx.gearbox_efficiency
-            }
-        })
-        .fold(0.0, f64::max)
 }
 
 /// The DP's candidate engine-power requests of one step (see the module docs).

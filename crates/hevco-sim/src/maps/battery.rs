@@ -196,3 +196,24 @@ pub fn battery_from_csv(text: &str, source: &str, base: &CellParams) -> Result<C
     Cell::new(&out).map_err(|e| e.within(source))?;
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_with_the_headers_number_of_fields_are_read_others_refused_by_line() {
+        // Line numbers count every line of the file from 1 (the header is line 1).
+        let csv = parse("soc,ocv\n0,3.5\n\n1,4.1\n", "t.csv").unwrap();
+        assert_eq!(csv.header, ["soc", "ocv"]);
+        assert_eq!(csv.rows, vec![(2, vec![0.0, 3.5]), (4, vec![1.0, 4.1])]);
+        let err = parse("soc,ocv\n0,3.5\n1\n", "t.csv")
+            .err()
+            .expect("a short row")
+            .to_string();
+        assert!(
+            err.contains("t.csv, line 3") && err.contains("1 fields") && err.contains("2 fields"),
+            "{err}"
+        );
+    }
+}
