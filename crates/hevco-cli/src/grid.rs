@@ -62,6 +62,8 @@ pub(crate) fn run_sweep(a: SweepArgs) -> Result<Outcome> {
     let ice = GridRange::parse(&a.ice_kw, "--ice-kw")?;
     let batt = GridRange::parse(&a.batt_kwh, "--batt-kwh")?;
     let em = GridRange::parse(&a.em_kw, "--em-kw")?;
+    let batt_lowest = batt.values().into_iter().fold(f64::INFINITY, f64::min);
+    config.check_pack_energy("--batt-kwh (lowest grid value)", batt_lowest)?;
     let n = ice.values().len() * batt.values().len() * em.values().len();
     if n > 200_000 {
         anyhow::bail!("sweep: {n} grid points; allowed: at most 200 000 (use coarser steps)");

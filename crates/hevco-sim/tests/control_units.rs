@@ -257,6 +257,53 @@ fn with_no_candidate_inside_the_pack_window_the_least_refused_power_wins() {
 }
 
 #[test]
+fn the_motor_never_draws_the_pack_beyond_its_current_limit_auxiliaries_included() {
+    // Electric driving (engine prescribed off) at 60 kW on a 3 kWh pack with 2 kW of auxiliaries:
+    // the pack's discharge current limit (100 A per cell) binds, and the motor may only take what
+    // the limit leaves after the auxiliaries; the engine takes the rest. So the cell current never
+    // exceeds 100 A: C-rate ≤ 100 A / 14 Ah (to the time loop's margin, which is below it).
+    let mut config = VehicleConfig::default();
+    config.converters.aux_power_w = 2000.0;
+    let vehicle = Vehicle::new(
+        &config,
+        default_engine_map(),
+        default_motor_map(),
+        Design {
+            ice_kw: 84.0,
+            em_kw: 97.0,
+            batt_kwh: 3.0,
+        },
+    )
+    .expect("valid design");
+    let demand = cruise(&vehicle, 20.0, 60_000.0, 3);
+    let zeros = vec![0.0; demand.steps.len()];
+    let run = simulate_with(
+        &vehicle,
+        &ControllerSpec::Prescribed {
+            pwr_ice_w: &zeros,
+            ems: EmsParams::default(),
+        },
+        &demand,
+        &traced(),
+    )
+    .expect("valid run");
+    let cell = &vehicle.config.battery;
+    let c_rate_limit = cell.max_discharge_current_a / cell.capacity_ah;
+    let s = &run.summary;
+    let t = trace(&run);
+    assert!(
+        t.pwr_ice_w.iter().all(|&p| p > 10_000.0),
+        "the pack's limit should bind at every step, the engine taking the rest: {:?}",
+        t.pwr_ice_w
+    );
+    assert!(
+        s.c_rate_max <= c_rate_limit && s.c_rate_max > 0.98 * c_rate_limit,
+        "C-rate {} against the limit {c_rate_limit}",
+        s.c_rate_max
+    );
+}
+
+#[test]
 fn the_dp_grid_is_the_documented_window_and_holds_the_boundary_lines() {
     // 201 points from SoC_min − ε + 0.05 % to SoC_max + ε − 0.05 % (module docs: 71.05–88.95 %);
     // every boundary line inside it. On the NEDC the small design (30 kW, 3 kWh, 50 kW) can

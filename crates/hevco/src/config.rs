@@ -51,9 +51,11 @@ pub use maps::MapsConfig;
 
 mod hints;
 mod maps;
+mod pack;
 use crate::optimizer_config::{inner_section, outer_section};
 pub use crate::optimizer_config::{BoundsMode, OptimizerConfig};
 use hints::with_hint;
+pub use pack::{check_pack_cells, MIN_PACK_VOLTAGE_V};
 
 /// Default seed of a study.
 pub const DEFAULT_SEED: u64 = 1;
@@ -356,6 +358,7 @@ impl Config {
         let cfg: Self =
             toml::from_str(text).map_err(|e| with_hint(hevco_sim::error::toml_error(text, source, &e)))?;
         cfg.validate().map_err(|e| e.within(source))?;
+        cfg.check_pack_voltages().map_err(|e| e.within(source))?;
         Ok(cfg)
     }
 

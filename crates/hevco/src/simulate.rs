@@ -158,10 +158,7 @@ pub fn simulate_design(
     })
 }
 
-/// The lowest nominal pack voltage accepted, V: 48 V, the lowest traction bus in use (48 V mild
-/// hybrids, LV 148 / ISO 21780). Below it the pack model (all cells in series, one current) would drive
-/// a motor of tens of kW with kiloamperes: e.g. `--batt-kwh 0.01` is one 3.6 V cell behind a 97 kW motor.
-pub const MIN_PACK_VOLTAGE_V: f64 = 48.0;
+pub use crate::config::MIN_PACK_VOLTAGE_V;
 
 /// Refuses a pack whose nominal voltage (cells in series × the cell's nominal voltage) is below
 /// [`MIN_PACK_VOLTAGE_V`].
@@ -170,22 +167,13 @@ pub fn check_pack_voltage(
     cell_nominal_v: f64,
 ) -> Result<(), SimError> {
     let n = vehicle.pack.n_cells();
-    let volts = n as f64 * cell_nominal_v;
-    if volts < MIN_PACK_VOLTAGE_V {
-        let n_min = (MIN_PACK_VOLTAGE_V / cell_nominal_v).ceil();
-        let kwh_min = n_min * vehicle.pack.energy_kwh() / n as f64;
-        return Err(SimError::invalid(
-            "battery (batt_kwh)",
-            format!(
-                "{} kWh = {n} cell(s) in series, {volts:.1} V nominal",
-                hevco_sim::error::fmt_num(vehicle.design.batt_kwh)
-            ),
-            format!(
-                "a pack of at least {MIN_PACK_VOLTAGE_V} V nominal (the lowest traction bus): {n_min} cells of {cell_nominal_v} V, batt_kwh ≥ {kwh_min:.3}"
-            ),
-        ));
-    }
-    Ok(())
+    crate::config::check_pack_cells(
+        "battery (batt_kwh)",
+        vehicle.design.batt_kwh,
+        n,
+        cell_nominal_v,
+        vehicle.pack.energy_kwh() / n as f64,
+    )
 }
 
 impl SimulateReport {

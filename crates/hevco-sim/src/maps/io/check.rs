@@ -188,3 +188,22 @@ pub(super) fn check_scalar_positive(
 pub(super) fn is_efficiency(v: f64) -> bool {
     v.is_finite() && v > 0.0 && v <= 1.0
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn magnitudes_up_to_a_million_pass_and_the_first_beyond_is_named() {
+        // ±1e6 itself is accepted (rad/s, rpm or N·m of any real machine are far below it); the
+        // first value beyond it is refused with its index.
+        assert!(check_magnitude("m.toml", "t", &[1e6, -1e6, 0.0]).is_ok());
+        let err = check_magnitude("m.toml", "max_torque_nm", &[1.0, -2e6, 3e6])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("m.toml, key `max_torque_nm[1]`") && err.contains("±1e6"),
+            "{err}"
+        );
+    }
+}
