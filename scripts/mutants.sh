@@ -53,7 +53,7 @@ done
 
 # The fast test targets of each package (seconds each in the mutants profile).
 case $package in
-    hevco-sim) default_tests="--lib --test exact_results --test dp_exhaustive --test physics" ;;
+    hevco-sim) default_tests="--lib --test exact_results --test dp_exhaustive --test physics --test control_units --test time_loop_books --test battery_params" ;;
     acor) default_tests="--lib --tests" ;;
     *) default_tests="--lib --tests" ;;
 esac

@@ -1,7 +1,7 @@
 //! The shared candidates of the ECMS and the DP (`control/candidates.rs`), the ECMS's choice among
 //! them (`control/ecms.rs`) and the DP's grid (`control/dp.rs`), through the public API, each against
 //! a statement of the module docs worked out here (issue 15: the cargo-mutants survivors of those
-//! files).
+//! files, and of `step.rs`).
 //!
 //! * **The motor's torque limits move power to and from the engine** (`candidates.rs`): when the
 //!   motor cannot take its share of a candidate, the engine takes over (traction beyond the motor's
@@ -10,8 +10,10 @@
 //!   points, so that the candidate set is {electric, engine alone, full engine} and the clipped
 //!   candidates are the only ones that use the motor at its limit.
 //! * **Strictly feasible first** (`ecms.rs`): a candidate that charges beyond the pack's limit is
-//!   infeasible while another is feasible; the relaxed pass (clamped, excess penalised) runs only when
-//!   none is.
+//!   infeasible while another is feasible; the relaxed pass (clamped, excess penalised per pack W)
+//!   runs only when none is, and then the least refused power wins.
+//! * **The motoring limit leaves the auxiliaries their share** (`step.rs`): the motor never draws the
+//!   pack beyond its current limit.
 //! * **The DP's grid** (`dp.rs`): 201 points over `[SoC_min − ε + 0.05 %, SoC_max + ε − 0.05 %]`, the
 //!   boundary lines inside it; a stop drains the auxiliaries from the pack, which the DP's model
 //!   (and so its predicted fuel) includes.
