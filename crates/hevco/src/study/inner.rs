@@ -15,8 +15,8 @@
 //! eq. 23 and the driving power) left every optimum, cost and fuel unchanged and saved 8–13 % of the
 //! simulations; [`KNOB_EVALUATIONS`] = 3 instead of 4 in the study's per-design searches kept the
 //! optimum's cost on all five seeds (14 833.88 €) with its fuel within the spread of the seeds
-//! (2.970–3.062 against 2.968–3.198 L/100 km) and saved another 10 %. Together: 27 434 → 21 556
-//! simulations (seed 1).
+//! (2.970–3.062 against 2.968–3.198 L/100 km) and saved another 10 %. Together: 27 434 → 22 264
+//! simulations (seed 1; the polish is exempt from the stop).
 
 use super::*;
 use crate::control::ControlParam;
