@@ -134,3 +134,61 @@ fn under_bms_the_switch_changes_nothing() {
         );
     }
 }
+
+/// The NEDC sampled every 0.5 s (speeds interpolated linearly between its 1 s samples).
+fn nedc_half_second() -> hevco_sim::cycle::DriveCycle {
+    let c = hevco_sim::cycle::DriveCycle::nedc();
+    let (time_s, speed) = (c.time_s(), c.speed_mps());
+    let (mut t, mut v) = (Vec::new(), Vec::new());
+    for i in 0..time_s.len() {
+        if i > 0 {
+            t.push(0.5 * (time_s[i - 1] + time_s[i]));
+            v.push(0.5 * (speed[i - 1] + speed[i]));
+        }
+        t.push(time_s[i]);
+        v.push(speed[i]);
+    }
+    let grade = vec![0.0; t.len()];
+    hevco_sim::cycle::DriveCycle::new("nedc_0.5s", t, v, grade).expect("valid cycle")
+}
+
+#[test]
+fn on_half_second_steps_the_dp_predicts_the_fuel_its_run_burns() {
+    // The stage cost is fuel rate × Δt: on 1 s steps × and ÷ agree, on 0.5 s steps a ÷ would count
+    // each step's fuel four times over. Measured: predicted 1.6 % above the forward run's fuel.
+    let cycle = nedc_half_second();
+    let r = run(
+        Design::PAPER_BEFORE,
+        &cycle,
+        &EmsParams::default(),
+        DpParams::default(),
+    );
+    let (fuel, predicted) = (r.result.summary.fuel_g, r.predicted_fuel_g);
+    println!("0.5 s NEDC, 84/9/97: DP fuel {fuel:.2} g, predicted {predicted:.2} g");
+    assert!(
+        r.result.summary.constraints.all_ok(),
+        "{:?}",
+        r.result.summary.constraints
+    );
+    assert!(
+        (predicted - fuel).abs() < 0.03 * fuel,
+        "predicted {predicted} g vs {fuel} g"
+    );
+}
+
+#[test]
+fn a_soc_grid_that_ends_at_the_initial_soc_is_refused() {
+    let nedc = hevco_sim::cycle::DriveCycle::nedc();
+    let vehicle = common::vehicle(EDGE);
+    let demand = WheelDemand::new(&vehicle.config.body, &nedc);
+    let ems = EmsParams::default();
+    for (lo, hi) in [(None, Some(ems.soc_initial)), (Some(ems.soc_initial), None)] {
+        let params = DpParams {
+            soc_grid_min: lo,
+            soc_grid_max: hi,
+            ..Default::default()
+        };
+        let e = dp_optimal(&vehicle, &params, &ems, &demand, &SimOptions::default()).unwrap_err();
+        assert!(e.to_string().contains("dp SoC grid"), "{e}");
+    }
+}
