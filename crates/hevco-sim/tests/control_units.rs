@@ -30,18 +30,11 @@ use hevco_sim::vehicle::{Design, Vehicle, VehicleConfig, WheelDemand};
 
 /// The engine much stronger than the motor: 60 kW engine, 9 kWh, 20 kW motor.
 fn engine_heavy() -> Vehicle {
-    let design = Design {
+    common::vehicle(Design {
         ice_kw: 60.0,
         em_kw: 20.0,
         batt_kwh: 9.0,
-    };
-    Vehicle::new(
-        &VehicleConfig::default(),
-        default_engine_map(),
-        default_motor_map(),
-        design,
-    )
-    .expect("valid design")
+    })
 }
 
 /// `n` steps of 1 s at `speed_mps` with wheel power `pwr_wheel_w`.
@@ -101,6 +94,24 @@ fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
 }
 
+/// Every one of the `n` steps: the motor at `pwr_em_w` (its `limit` at the wheel), the engine at the
+/// demand less that.
+fn assert_motor_at_limit_engine_the_rest(t: &Trace, n: usize, pwr_dem_w: f64, pwr_em_w: f64, limit: &str) {
+    for k in 0..n {
+        assert!(
+            close(t.pwr_em_w[k], pwr_em_w),
+            "step {k}: motor {} W, {limit} at the wheel {pwr_em_w} W",
+            t.pwr_em_w[k]
+        );
+        assert!(
+            close(t.pwr_ice_w[k], pwr_dem_w - pwr_em_w),
+            "step {k}: engine {} W, demand − motor = {} W",
+            t.pwr_ice_w[k],
+            pwr_dem_w - pwr_em_w
+        );
+    }
+}
+
 #[test]
 fn a_cheap_battery_gives_the_motor_its_full_torque_and_the_engine_the_rest() {
     // 40 kW at 20 m/s: twice what the 20 kW motor can give. With the battery almost free (s = 0.5),
@@ -117,19 +128,7 @@ fn a_cheap_battery_gives_the_motor_its_full_torque_and_the_engine_the_rest() {
     let demand = cruise(&vehicle, speed, pwr_dem, 5);
     let run = ecms_two_points(&vehicle, 0.5, 100.0, &demand);
     let t = trace(&run);
-    for k in 0..demand.steps.len() {
-        assert!(
-            close(t.pwr_em_w[k], pwr_em_max),
-            "step {k}: motor {} W, its torque limit at the wheel {pwr_em_max} W",
-            t.pwr_em_w[k]
-        );
-        assert!(
-            close(t.pwr_ice_w[k], pwr_dem - pwr_em_max),
-            "step {k}: engine {} W, demand − motor limit = {} W",
-            t.pwr_ice_w[k],
-            pwr_dem - pwr_em_max
-        );
-    }
+    assert_motor_at_limit_engine_the_rest(t, demand.steps.len(), pwr_dem, pwr_em_max, "its torque limit");
     assert_eq!(run.summary.constraints.power_demand_met.unmet_steps, 0);
 }
 
@@ -146,19 +145,13 @@ fn a_dear_battery_charges_at_the_motors_generating_torque_and_no_more() {
     let demand = cruise(&vehicle, speed, pwr_dem, 5);
     let run = ecms_two_points(&vehicle, 10.0, 100.0, &demand);
     let t = trace(&run);
-    for k in 0..demand.steps.len() {
-        assert!(
-            close(t.pwr_em_w[k], pwr_em_min),
-            "step {k}: motor {} W, its generating torque limit at the wheel {pwr_em_min} W",
-            t.pwr_em_w[k]
-        );
-        assert!(
-            close(t.pwr_ice_w[k], pwr_dem - pwr_em_min),
-            "step {k}: engine {} W, demand + what the motor absorbs = {} W",
-            t.pwr_ice_w[k],
-            pwr_dem - pwr_em_min
-        );
-    }
+    assert_motor_at_limit_engine_the_rest(
+        t,
+        demand.steps.len(),
+        pwr_dem,
+        pwr_em_min,
+        "its generating torque limit",
+    );
     // The engine's full load at this speed is well above what the motor lets it give: the clipping
     // is what decided.
     let pwr_ice_max = full_load_wheel_power_w(&vehicle, w_wheel);
@@ -234,17 +227,14 @@ fn with_no_candidate_inside_the_pack_window_the_least_refused_power_wins() {
     let mut config = VehicleConfig::default();
     config.converters.aux_power_w = 2000.0;
     config.battery.max_discharge_current_a = 5.0;
-    let vehicle = Vehicle::new(
+    let vehicle = common::vehicle_with(
         &config,
-        default_engine_map(),
-        default_motor_map(),
         Design {
             ice_kw: 84.0,
             em_kw: 97.0,
             batt_kwh: 3.0,
         },
-    )
-    .expect("valid design");
+    );
     let pwr_dem = 10_000.0;
     let demand = cruise(&vehicle, 25.0, pwr_dem, 3);
     let run = ecms_two_points(&vehicle, 30.0, 100.0, &demand);
@@ -266,17 +256,14 @@ fn the_motor_never_draws_the_pack_beyond_its_current_limit_auxiliaries_included(
     // exceeds 100 A: C-rate ≤ 100 A / 14 Ah (to the time loop's margin, which is below it).
     let mut config = VehicleConfig::default();
     config.converters.aux_power_w = 2000.0;
-    let vehicle = Vehicle::new(
+    let vehicle = common::vehicle_with(
         &config,
-        default_engine_map(),
-        default_motor_map(),
         Design {
             ice_kw: 84.0,
             em_kw: 97.0,
             batt_kwh: 3.0,
         },
-    )
-    .expect("valid design");
+    );
     let demand = cruise(&vehicle, 20.0, 60_000.0, 3);
     let zeros = vec![0.0; demand.steps.len()];
     let run = simulate_with(

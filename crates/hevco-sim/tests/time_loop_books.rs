@@ -9,9 +9,8 @@ mod common;
 
 use hevco_sim::cycle::DriveCycle;
 use hevco_sim::ems::EmsParams;
-use hevco_sim::maps::{default_engine_map, default_motor_map};
 use hevco_sim::sim::{simulate, simulate_with, ControllerSpec, SimOptions};
-use hevco_sim::vehicle::{Design, Vehicle, VehicleConfig};
+use hevco_sim::vehicle::{Design, VehicleConfig};
 
 fn traced() -> SimOptions {
     SimOptions {
@@ -44,17 +43,14 @@ fn a_pack_asked_beyond_its_physical_maximum_books_the_shortfall_as_unmet() {
     // the start), so the shortfall is aux / η_dcdc − 20·E²/(4·R_int), booked as unmet.
     let mut config = VehicleConfig::default();
     config.converters.aux_power_w = 100_000.0;
-    let vehicle = Vehicle::new(
+    let vehicle = common::vehicle_with(
         &config,
-        default_engine_map(),
-        default_motor_map(),
         Design {
             ice_kw: 84.0,
             em_kw: 97.0,
             batt_kwh: 1.0,
         },
-    )
-    .unwrap();
+    );
     assert_eq!(vehicle.pack.n_cells(), 20);
     let demand = common::tiny_demand(&vehicle, &[(0.0, 0.0)]);
     let ems = EmsParams::default();

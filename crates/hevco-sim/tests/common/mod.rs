@@ -63,13 +63,12 @@ pub fn designs() -> Vec<(&'static str, Design)> {
 
 /// A vehicle of the default configuration and maps.
 pub fn vehicle(design: Design) -> Vehicle {
-    Vehicle::new(
-        &VehicleConfig::default(),
-        default_engine_map(),
-        default_motor_map(),
-        design,
-    )
-    .expect("valid design")
+    vehicle_with(&VehicleConfig::default(), design)
+}
+
+/// A vehicle of `config` on the default maps.
+pub fn vehicle_with(config: &VehicleConfig, design: Design) -> Vehicle {
+    Vehicle::new(config, default_engine_map(), default_motor_map(), design).expect("valid design")
 }
 
 /// Default EMS with the given τ under the `bms` formulation (the behaviour the golden tables were
