@@ -236,14 +236,11 @@ impl ControlStart {
 impl Default for ControlConfig {
     fn default() -> Self {
         Self {
-            tune: vec![
-                ControlParam::TauS,
-                ControlParam::EngineOnFraction,
-                ControlParam::EngineMinLoadFraction,
-                ControlParam::EngineMaxLoadFraction,
-                ControlParam::ChargeTriggerSoc,
-                ControlParam::ChargeCRate,
-            ],
+            // Every parameter but the pure-electric speed (offered, not tuned by default).
+            tune: ControlParam::ALL
+                .into_iter()
+                .filter(|p| *p != ControlParam::EvSpeedMS)
+                .collect(),
             tau_s: None,
             engine_on_fraction: [0.0, 0.6],
             engine_min_load_fraction: [0.0, 0.6],

@@ -111,12 +111,9 @@ pub(crate) fn engine_candidates(
     kind
 }
 
-/// Margin kept on the C-rate limit's power under `paper` (1 = none).
-pub(crate) const C_RATE_MARGIN: f64 = 1.0;
-
 /// The cell seen at one SoC: EMF `E = V_oc − V_cp`, `R_int`, chemical voltage `V_oc`, the pack's
 /// terminal-power window with the time loop's margin, W per cell, and the terminal power at the
-/// charging C-rate limit of eq. 23 with the same margin.
+/// charging C-rate limit of eq. 23.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct CellAt {
     pub(crate) emf_v: f64,
@@ -125,7 +122,8 @@ pub(crate) struct CellAt {
     pub(crate) pwr_min_w: f64,
     pub(crate) pwr_max_w: f64,
     /// Cell terminal power at the C-rate limit's current `I_f = c_min·C_Ah` (< 0) under `paper`
-    /// (charging floor −∞), `(E·I_f − R_int·I_f²)·margin`, W: a cell power below it breaks eq. 23.
+    /// (charging floor −∞), `E·I_f − R_int·I_f²`, W (no margin: the DP's candidate power is the one
+    /// its forward run applies): a cell power below it breaks eq. 23.
     /// −∞ under `bms`, whose window (`pwr_min_w`) already ends at the limit.
     pub(crate) pwr_c_rate_w: f64,
 }
@@ -156,7 +154,7 @@ impl CellAt {
             pwr_c_rate_w: if pt.i_charge_floor_a.is_finite() {
                 f64::NEG_INFINITY
             } else {
-                (emf_v * i_f - r_ohm * i_f * i_f) * C_RATE_MARGIN
+                emf_v * i_f - r_ohm * i_f * i_f
             },
         }
     }
