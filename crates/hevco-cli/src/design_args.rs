@@ -17,13 +17,10 @@ pub(crate) fn in_range(
     unit: &str,
 ) -> Result<f64> {
     let v = v.unwrap_or(default);
-    if !(v.is_finite() && v >= lo && v <= hi) {
-        anyhow::bail!(
-            "--{name}: got {}; allowed: a number from {lo} to {hi} {unit}",
-            hevco_sim::error::fmt_num(v)
-        );
+    match hevco::config::args::range_error(v, lo, hi, unit) {
+        Some(e) => anyhow::bail!("--{name}: {e}"),
+        None => Ok(v),
     }
-    Ok(v)
 }
 
 /// `--ice-kw`, `--batt-kwh`, `--em-kw` (each defaulting to the config's `[design]`).

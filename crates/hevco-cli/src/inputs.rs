@@ -65,21 +65,10 @@ pub fn cycle_specs(
     if !specs.is_empty() {
         return specs
             .iter()
-            .map(|spec| match spec.rsplit_once('@') {
-                Some((p, w)) => {
-                    let weight: f64 = w
-                        .trim()
-                        .parse()
-                        .ok()
-                        .filter(|w: &f64| w.is_finite() && *w > 0.0)
-                        .ok_or_else(|| {
-                            anyhow::anyhow!(
-                                "--cycle {spec}: got weight `{w}`; allowed: FILE@WEIGHT with a weight > 0"
-                            )
-                        })?;
-                    Ok((p.to_string(), weight))
-                }
-                None => Ok((spec.clone(), 1.0)),
+            .map(|spec| {
+                let (path, weight) = hevco::config::args::split_cycle_weight(spec)
+                    .map_err(|e| anyhow::anyhow!("--cycle {spec}: {e}"))?;
+                Ok((path.to_string(), weight.unwrap_or(1.0)))
             })
             .collect();
     }

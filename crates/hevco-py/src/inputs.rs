@@ -161,20 +161,9 @@ fn cycle_arg(arg: CycleArg) -> Result<(DriveCycle, f64), String> {
         }
         CycleArg::Spec(spec, Some(weight)) => Ok((cycle_spec(&spec)?, weight)),
         CycleArg::Spec(spec, None) => {
-            let (path, weight) = match spec.rsplit_once('@') {
-                Some((p, w)) => {
-                    let weight: f64 = w
-                        .trim()
-                        .parse()
-                        .ok()
-                        .filter(|w: &f64| w.is_finite() && *w > 0.0)
-                        .ok_or_else(|| {
-                            format!("cycle {spec}: got weight `{w}`; allowed: FILE@WEIGHT with a weight > 0")
-                        })?;
-                    (p, weight)
-                }
-                None => (spec.as_str(), 1.0),
-            };
+            let (path, weight) =
+                hevco::config::args::split_cycle_weight(&spec).map_err(|e| format!("cycle {spec}: {e}"))?;
+            let weight = weight.unwrap_or(1.0);
             Ok((cycle_spec(path)?, weight))
         }
     }

@@ -84,13 +84,10 @@ pub(crate) fn in_range(
     unit: &str,
 ) -> PyResult<f64> {
     let v = v.unwrap_or(default);
-    if !(v.is_finite() && v >= lo && v <= hi) {
-        return Err(value_error(format!(
-            "{name}: got {}; allowed: a number from {lo} to {hi} {unit}",
-            hevco_sim::error::fmt_num(v)
-        )));
+    match hevco::config::args::range_error(v, lo, hi, unit) {
+        Some(e) => Err(value_error(format!("{name}: {e}"))),
+        None => Ok(v),
     }
-    Ok(v)
 }
 
 /// The sizes `ice_kw`, `batt_kwh`, `em_kw` (or the config's design) checked against [`Design`]'s

@@ -50,6 +50,7 @@ pub use crate::objective::{FuelBasis, ObjectiveKind};
 pub use maps::MapsConfig;
 pub use overrides::Overrides;
 
+pub mod args;
 mod hints;
 mod maps;
 mod overrides;
