@@ -41,6 +41,9 @@ pub struct EmsParams {
     pub soc_feedback_time_s: f64,
     /// Engine switch-on threshold as a fraction of its rated power.
     pub engine_on_fraction: f64,
+    /// Switch-off hysteresis: once on, the engine stays on while the command is at least this
+    /// fraction of the switch-on threshold (default 0.5; 1 = no hysteresis).
+    pub engine_off_ratio: f64,
     /// Which formulation of the problem the run uses (default: the paper's).
     pub formulation: Formulation,
     /// `paper` only: the engine starts charging the battery when the SoC falls below this level
@@ -59,6 +62,12 @@ pub struct EmsParams {
     /// Below this vehicle speed the engine is not started for the filtered demand (only when the
     /// motor cannot meet the demand or the SoC asks for charge), m/s; 0 = off (the paper's rules).
     pub ev_speed_m_s: f64,
+    /// Engine charging power while braking at speed (hybrid charging by the engine and
+    /// regeneration), as a fraction of its rated power; 0 = off (the paper's rules: that mode at low
+    /// SoC only). See `control/rules.rs`, rule 3.
+    pub brake_charge_fraction: f64,
+    /// The least mean speed of a braking step for that charging, m/s (default 22).
+    pub brake_charge_speed_m_s: f64,
 }
 
 /// Which formulation of the co-design problem a run uses (see the module docs).
@@ -97,6 +106,9 @@ impl std::str::FromStr for Formulation {
     }
 }
 
+/// The switch-off hysteresis of the rules before it was a parameter: off below half the threshold.
+pub const DEFAULT_ENGINE_OFF_RATIO: f64 = 0.5;
+
 /// The documented initial τ of the "before" design, s.
 pub const DEFAULT_TAU_S: f64 = 20.0;
 
@@ -110,12 +122,15 @@ impl Default for EmsParams {
             soc_max: 0.85,
             soc_feedback_time_s: 60.0,
             engine_on_fraction: 0.1,
+            engine_off_ratio: DEFAULT_ENGINE_OFF_RATIO,
             formulation: Formulation::Paper,
             charge_trigger_soc: 0.75,
             charge_c_rate: 1.0,
             engine_min_load_fraction: 0.0,
             engine_max_load_fraction: 1.0,
             ev_speed_m_s: 0.0,
+            brake_charge_fraction: 0.0,
+            brake_charge_speed_m_s: 22.0,
         }
     }
 }
@@ -149,6 +164,7 @@ impl EmsParams {
         }
         check_positive("ems.soc_feedback_time_s", self.soc_feedback_time_s, "s")?;
         check_range("ems.engine_on_fraction", self.engine_on_fraction, 0.0, 1.0, "")?;
+        check_range("ems.engine_off_ratio", self.engine_off_ratio, 0.0, 1.0, "")?;
         check_range(
             "ems.charge_trigger_soc",
             self.charge_trigger_soc,
@@ -182,6 +198,20 @@ impl EmsParams {
             "(fraction)",
         )?;
         check_range("ems.ev_speed_m_s", self.ev_speed_m_s, 0.0, 100.0, "m/s")?;
+        check_range(
+            "ems.brake_charge_fraction",
+            self.brake_charge_fraction,
+            0.0,
+            1.0,
+            "",
+        )?;
+        check_range(
+            "ems.brake_charge_speed_m_s",
+            self.brake_charge_speed_m_s,
+            0.0,
+            100.0,
+            "m/s",
+        )?;
         Ok(())
     }
 }

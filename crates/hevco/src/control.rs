@@ -45,11 +45,17 @@ pub enum ControlParam {
     ChargeCRate,
     /// Speed below which the filtered demand does not start the engine, m/s.
     EvSpeedMS,
+    /// Switch-off hysteresis of the engine, fraction of the switch-on threshold.
+    EngineOffRatio,
+    /// Engine charging power while braking at speed, fraction of rated power.
+    BrakeChargeFraction,
+    /// Least speed of that charging, m/s.
+    BrakeChargeSpeedMS,
 }
 
 impl ControlParam {
     /// Every parameter, in the order of the control vector.
-    pub const ALL: [ControlParam; 7] = [
+    pub const ALL: [ControlParam; 10] = [
         ControlParam::TauS,
         ControlParam::EngineOnFraction,
         ControlParam::EngineMinLoadFraction,
@@ -57,6 +63,9 @@ impl ControlParam {
         ControlParam::ChargeTriggerSoc,
         ControlParam::ChargeCRate,
         ControlParam::EvSpeedMS,
+        ControlParam::EngineOffRatio,
+        ControlParam::BrakeChargeFraction,
+        ControlParam::BrakeChargeSpeedMS,
     ];
 
     /// The name in configs and outputs (the `[ems]` key it sets).
@@ -69,6 +78,9 @@ impl ControlParam {
             ControlParam::ChargeTriggerSoc => "charge_trigger_soc",
             ControlParam::ChargeCRate => "charge_c_rate",
             ControlParam::EvSpeedMS => "ev_speed_m_s",
+            ControlParam::EngineOffRatio => "engine_off_ratio",
+            ControlParam::BrakeChargeFraction => "brake_charge_fraction",
+            ControlParam::BrakeChargeSpeedMS => "brake_charge_speed_m_s",
         }
     }
 
@@ -82,6 +94,9 @@ impl ControlParam {
             ControlParam::ChargeTriggerSoc => ems.charge_trigger_soc,
             ControlParam::ChargeCRate => ems.charge_c_rate,
             ControlParam::EvSpeedMS => ems.ev_speed_m_s,
+            ControlParam::EngineOffRatio => ems.engine_off_ratio,
+            ControlParam::BrakeChargeFraction => ems.brake_charge_fraction,
+            ControlParam::BrakeChargeSpeedMS => ems.brake_charge_speed_m_s,
         }
     }
 
@@ -95,6 +110,9 @@ impl ControlParam {
             ControlParam::ChargeTriggerSoc => &mut ems.charge_trigger_soc,
             ControlParam::ChargeCRate => &mut ems.charge_c_rate,
             ControlParam::EvSpeedMS => &mut ems.ev_speed_m_s,
+            ControlParam::EngineOffRatio => &mut ems.engine_off_ratio,
+            ControlParam::BrakeChargeFraction => &mut ems.brake_charge_fraction,
+            ControlParam::BrakeChargeSpeedMS => &mut ems.brake_charge_speed_m_s,
         };
         *field = value;
     }
@@ -117,6 +135,12 @@ pub struct RuleControl {
     pub charge_c_rate: f64,
     /// See [`EmsParams::ev_speed_m_s`].
     pub ev_speed_m_s: f64,
+    /// See [`EmsParams::engine_off_ratio`].
+    pub engine_off_ratio: f64,
+    /// See [`EmsParams::brake_charge_fraction`].
+    pub brake_charge_fraction: f64,
+    /// See [`EmsParams::brake_charge_speed_m_s`].
+    pub brake_charge_speed_m_s: f64,
 }
 
 impl Default for RuleControl {
@@ -136,6 +160,9 @@ impl RuleControl {
             charge_trigger_soc: ems.charge_trigger_soc,
             charge_c_rate: ems.charge_c_rate,
             ev_speed_m_s: ems.ev_speed_m_s,
+            engine_off_ratio: ems.engine_off_ratio,
+            brake_charge_fraction: ems.brake_charge_fraction,
+            brake_charge_speed_m_s: ems.brake_charge_speed_m_s,
         }
     }
 
@@ -148,6 +175,9 @@ impl RuleControl {
             charge_trigger_soc: self.charge_trigger_soc,
             charge_c_rate: self.charge_c_rate,
             ev_speed_m_s: self.ev_speed_m_s,
+            engine_off_ratio: self.engine_off_ratio,
+            brake_charge_fraction: self.brake_charge_fraction,
+            brake_charge_speed_m_s: self.brake_charge_speed_m_s,
             ..*ems
         }
     }
@@ -178,6 +208,12 @@ pub struct ControlConfig {
     pub charge_c_rate: [f64; 2],
     /// Bounds of `ev_speed_m_s`, m/s (0–15).
     pub ev_speed_m_s: [f64; 2],
+    /// Bounds of `engine_off_ratio` (0.3–1).
+    pub engine_off_ratio: [f64; 2],
+    /// Bounds of `brake_charge_fraction` (0–0.5).
+    pub brake_charge_fraction: [f64; 2],
+    /// Bounds of `brake_charge_speed_m_s`, m/s (10–35).
+    pub brake_charge_speed_m_s: [f64; 2],
     /// Inner archive size per searched parameter (2: k = 10 for the default five).
     pub archive_per_parameter: usize,
     /// Inner candidates per searched parameter (5: 25 for the default five), each up to
@@ -210,6 +246,12 @@ pub struct ControlStart {
     pub charge_c_rate: Option<f64>,
     /// Pure-electric speed threshold, m/s.
     pub ev_speed_m_s: Option<f64>,
+    /// Switch-off hysteresis, fraction of the switch-on threshold.
+    pub engine_off_ratio: Option<f64>,
+    /// Engine charging power while braking at speed, fraction of rated power.
+    pub brake_charge_fraction: Option<f64>,
+    /// Least speed of that charging, m/s.
+    pub brake_charge_speed_m_s: Option<f64>,
 }
 
 impl ControlStart {
@@ -224,6 +266,9 @@ impl ControlStart {
             self.charge_trigger_soc,
             self.charge_c_rate,
             self.ev_speed_m_s,
+            self.engine_off_ratio,
+            self.brake_charge_fraction,
+            self.brake_charge_speed_m_s,
         ]) {
             if let Some(v) = v {
                 p.set(&mut out, v);
@@ -239,7 +284,7 @@ impl Default for ControlConfig {
             // Every parameter but the pure-electric speed (offered, not tuned by default).
             tune: ControlParam::ALL
                 .into_iter()
-                .filter(|p| *p != ControlParam::EvSpeedMS)
+                .filter(|p| !matches!(p, ControlParam::EvSpeedMS | ControlParam::BrakeChargeSpeedMS))
                 .collect(),
             tau_s: None,
             engine_on_fraction: [0.0, 0.6],
@@ -248,19 +293,39 @@ impl Default for ControlConfig {
             charge_trigger_soc: [0.6, 0.79],
             charge_c_rate: [0.0, 2.0],
             ev_speed_m_s: [0.0, 15.0],
+            engine_off_ratio: [0.3, 1.0],
+            brake_charge_fraction: [0.0, 0.5],
+            brake_charge_speed_m_s: [10.0, 35.0],
             archive_per_parameter: 2,
             evaluations_per_parameter: 5,
             polish_archive_per_parameter: 3,
             polish_evaluations_per_parameter: 40,
-            starts: vec![ControlStart {
-                tau_s: Some(1.0),
-                engine_on_fraction: Some(0.2),
-                engine_min_load_fraction: Some(0.25),
-                engine_max_load_fraction: Some(0.6),
-                charge_trigger_soc: Some(0.6),
-                charge_c_rate: Some(0.25),
-                ev_speed_m_s: None,
-            }],
+            starts: vec![
+                ControlStart {
+                    tau_s: Some(1.0),
+                    engine_on_fraction: Some(0.2),
+                    engine_min_load_fraction: Some(0.25),
+                    engine_max_load_fraction: Some(0.6),
+                    charge_trigger_soc: Some(0.6),
+                    charge_c_rate: Some(0.25),
+                    ev_speed_m_s: None,
+                    engine_off_ratio: None,
+                    brake_charge_fraction: None,
+                    brake_charge_speed_m_s: None,
+                },
+                ControlStart {
+                    tau_s: Some(1.0),
+                    engine_on_fraction: Some(0.2),
+                    engine_min_load_fraction: Some(0.4),
+                    engine_max_load_fraction: Some(0.7),
+                    charge_trigger_soc: Some(0.6),
+                    charge_c_rate: Some(0.25),
+                    ev_speed_m_s: None,
+                    engine_off_ratio: Some(0.7),
+                    brake_charge_fraction: Some(0.2),
+                    brake_charge_speed_m_s: None,
+                },
+            ],
         }
     }
 }
@@ -285,6 +350,9 @@ impl ControlConfig {
             ControlParam::ChargeTriggerSoc => Some(self.charge_trigger_soc),
             ControlParam::ChargeCRate => Some(self.charge_c_rate),
             ControlParam::EvSpeedMS => Some(self.ev_speed_m_s),
+            ControlParam::EngineOffRatio => Some(self.engine_off_ratio),
+            ControlParam::BrakeChargeFraction => Some(self.brake_charge_fraction),
+            ControlParam::BrakeChargeSpeedMS => Some(self.brake_charge_speed_m_s),
         }
     }
 

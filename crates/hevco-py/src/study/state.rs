@@ -200,7 +200,7 @@ impl Evaluation {
     #[staticmethod]
     fn from_fields(
         index: usize,
-        design: [f64; 10],
+        design: [f64; 13],
         fuel_l_per_100km: [f64; 2],
         cost_eur: f64,
         objective: f64,
@@ -222,6 +222,9 @@ impl Evaluation {
                         charge_trigger_soc: design[7],
                         charge_c_rate: design[8],
                         ev_speed_m_s: design[9],
+                        engine_off_ratio: design[10],
+                        brake_charge_fraction: design[11],
+                        brake_charge_speed_m_s: design[12],
                     },
                 },
                 fuel_l_per_100km: fuel_l_per_100km[0],
@@ -240,7 +243,7 @@ impl Evaluation {
         slf: &Bound<'py, Self>,
     ) -> PyResult<(
         Bound<'py, PyAny>,
-        (usize, [f64; 10], [f64; 2], f64, f64, bool, usize),
+        (usize, [f64; 13], [f64; 2], f64, f64, bool, usize),
     )> {
         let e = &slf.get().inner;
         let (d, c) = (&e.design, &e.design.control);
@@ -259,6 +262,9 @@ impl Evaluation {
                     c.charge_trigger_soc,
                     c.charge_c_rate,
                     c.ev_speed_m_s,
+                    c.engine_off_ratio,
+                    c.brake_charge_fraction,
+                    c.brake_charge_speed_m_s,
                 ],
                 [e.fuel_l_per_100km, e.fuel_l_per_100km_corrected],
                 e.cost_eur,

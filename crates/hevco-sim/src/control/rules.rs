@@ -19,7 +19,7 @@
 //! limits, and under `bms` also the charging C-rate limit):
 //! 1. *Standstill*: the vehicle does not move; everything is off (start-stop, no idle fuel).
 //! 2. Traction (`P_dem > 0`). The engine is wanted when `P_cmd ≥ P_on` (it then stays on until
-//!    `P_cmd < P_on/2`: hysteresis), or at low SoC, or when the motor alone cannot meet the demand.
+//!    `P_cmd < engine_off_ratio · P_on`, default ½: hysteresis), or at low SoC, or when the motor alone cannot meet the demand.
 //!    `P_on = engine_on_fraction · P_ice,rated`.
 //!    Below `ev_speed_m_s` (mean speed of the step) the command alone does not start it.
 //!    * engine not wanted → **pure electric**: `P_em = P_dem`;
@@ -33,7 +33,14 @@
 //!      `P_em < 0`, **engine traction** when the motor is idle.
 //! 3. Braking (`P_dem ≤ 0`). At low SoC with a positive engine command, **hybrid charging by the engine
 //!    and regeneration**: the engine keeps delivering `P_cmd` (up to what the motor can absorb together
-//!    with the braking power) and the motor regenerates both. Otherwise **regenerative braking**: the
+//!    with the braking power) and the motor regenerates both. The same mode at speed: when
+//!    `brake_charge_fraction > 0`, the mean speed of the step is at least `brake_charge_speed_m_s` and
+//!    `SoC < SoC_max`, the engine delivers `max(P_cmd, brake_charge_fraction · P_ice,rated)` (same limits).
+//!    Under `paper` this is how rules without foresight meet eq. 23 at the edge: charging at speed
+//!    raises the SoC and the polarisation voltage `V_cp` (charging direction) before the braking peak of
+//!    a deceleration from high speed, so the cell's terminal voltage is higher and its current lower for
+//!    the same braking power; dynamic programming does the same at the NEDC's last braking (README,
+//!    "Controller co-design"). The paper's rules have `brake_charge_fraction = 0` (off). Otherwise **regenerative braking**: the
 //!    motor absorbs what it and the pack can (`P_em = max(P_dem, P_em,min)`); the friction brakes take
 //!    the rest. Under `paper` the pack's charging limit is its voltage limit only, so the charging C-rate
 //!    follows the braking power and eq. 23 can bind on the design.
@@ -49,6 +56,10 @@ use crate::vehicle::Vehicle;
 pub(crate) struct RulePolicy {
     pub(crate) ems: EmsParams,
     pub(crate) pwr_on_w: f64,
+    /// The command below which a running engine stops (`engine_off_ratio · P_on`), W.
+    pub(crate) pwr_off_w: f64,
+    /// The engine's charging power while braking at speed (`brake_charge_fraction · P_rated`), W.
+    pub(crate) pwr_brake_chg_w: f64,
     pub(crate) soc_gain_w: f64,
     pub(crate) filt_w: f64,
     pub(crate) last_dt: f64,
@@ -71,6 +82,8 @@ impl RulePolicy {
         Self {
             ems: *ems,
             pwr_on_w: ems.engine_on_fraction * vehicle.engine.rated_power_w(),
+            pwr_off_w: ems.engine_off_ratio * (ems.engine_on_fraction * vehicle.engine.rated_power_w()),
+            pwr_brake_chg_w: ems.brake_charge_fraction * vehicle.engine.rated_power_w(),
             soc_gain_w: nrg_pack_j / ems.soc_feedback_time_s,
             filt_w: 0.0,
             last_dt: f64::NAN,
@@ -126,7 +139,7 @@ impl Controller for RulePolicy {
         } else if pwr_dem_w > 0.0 {
             // Every motor power compared with the motoring limit below is ≤ the demand.
             let pwr_em_max_w = ctx.em_max_w(pwr_dem_w);
-            let threshold = if ctx.engine_on { 0.5 * pwr_on_w } else { pwr_on_w };
+            let threshold = if ctx.engine_on { self.pwr_off_w } else { pwr_on_w };
             let wanted = (pwr_cmd_w >= threshold && ctx.step.speed_mean_mps >= ems.ev_speed_m_s)
                 || low_soc
                 || pwr_dem_w > pwr_em_max_w;
@@ -159,7 +172,15 @@ impl Controller for RulePolicy {
             pwr_unmet_w = fmax(pwr_dem_w - pwr_ice_w - pwr_em_w, 0.0);
             mode = Mode::of_traction(pwr_ice_w, pwr_em_w);
         } else {
-            let hybrid_charging = low_soc && pwr_cmd_w > 0.0;
+            let brake_charge = self.pwr_brake_chg_w > 0.0
+                && ctx.step.speed_mean_mps >= ems.brake_charge_speed_m_s
+                && soc < ems.soc_max;
+            let hybrid_charging = (low_soc && pwr_cmd_w > 0.0) || brake_charge;
+            let pwr_chg_cmd_w = if brake_charge {
+                fmax(pwr_cmd_w, self.pwr_brake_chg_w)
+            } else {
+                pwr_cmd_w
+            };
             // Regeneration alone compares the demand with the generating limit; the engine's share
             // needs the exact limit (its room).
             let pwr_em_min_w = if hybrid_charging {
@@ -171,7 +192,7 @@ impl Controller for RulePolicy {
                 let pwr_ice_max_w = ctx.avail.max_power_w();
                 if pwr_ice_max_w > 0.0 {
                     let room_w = fmax(pwr_dem_w - pwr_em_min_w, 0.0);
-                    pwr_ice_w = fmin(fmin(pwr_cmd_w, pwr_ice_max_w), room_w);
+                    pwr_ice_w = fmin(fmin(pwr_chg_cmd_w, pwr_ice_max_w), room_w);
                 }
             }
             pwr_em_w = max_predicted(pwr_dem_w - pwr_ice_w, pwr_em_min_w);

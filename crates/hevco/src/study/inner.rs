@@ -31,6 +31,8 @@ struct Tried {
     /// The search objective ([`Study::search_objective`]; the inner objective for τ alone).
     search: f64,
     dsoc: f64,
+    /// Charge-corrected fuel of the cycle mix, L/100 km.
+    fuel_corrected: f64,
     ok: bool,
     others_ok: bool,
 }
@@ -51,6 +53,12 @@ const KNOB_FIRST_STEP: f64 = 0.03;
 /// Where the knob aims ΔSoC, in units of ε₀, once a charge-sustaining run broke another constraint.
 const KNOB_HIGH_TARGET: f64 = 0.8;
 
+/// A candidate of the study's per-design searches whose first knob run burns more than this
+/// fraction above the best charge-sustaining objective so far, in charge-corrected fuel, gets no
+/// further knob runs: the knob changes ΔSoC, and the corrected fuel hardly with it (not in the
+/// polish: the optimum, the sequential baseline's design and `hevco tune` get every knob run).
+pub const KNOB_HOPELESS_MARGIN: f64 = 0.02;
+
 /// Largest number of runs per candidate spent on the knob in the study's search of each design.
 pub const KNOB_EVALUATIONS: usize = 3;
 
@@ -58,6 +66,10 @@ pub const KNOB_EVALUATIONS: usize = 3;
 /// `hevco tune` (with 3 the HWFET gap of `hevco tune --ice-kw 60 --batt-kwh 15 --em-kw 70` grows from
 /// 2.42 % to 8.2 %).
 pub const KNOB_EVALUATIONS_POLISH: usize = 4;
+
+/// Candidates per searched parameter of the compass search that refines the optimum's and
+/// `hevco tune`'s control after ACO_R.
+pub const COMPASS_EVALUATIONS_PER_PARAMETER: usize = 12;
 
 /// Halvings of one bracket before the next is tried.
 const HALVINGS_PER_BRACKET: usize = 6;
@@ -191,6 +203,7 @@ impl Study {
                             objective
                         },
                         dsoc: s0.soc_final - s0.soc_initial,
+                        fuel_corrected: mix.fuel_l_per_100km_corrected,
                         ok: mix.summaries.iter().all(|s| s.constraints.all_ok()),
                         others_ok,
                     };
@@ -203,6 +216,7 @@ impl Study {
                         objective: UNBUILDABLE_OBJECTIVE,
                         search: UNBUILDABLE_OBJECTIVE,
                         dsoc: f64::NAN,
+                        fuel_corrected: f64::NAN,
                         ok: false,
                         others_ok: false,
                     },
@@ -265,6 +279,64 @@ impl Study {
         } else {
             KNOB_EVALUATIONS
         };
+        // One candidate of the other parameters: a run, or the knob's runs towards charge sustaining.
+        let mut evaluate = |ant: &[f64], points: &mut Vec<InnerPoint>, tried: &mut Vec<Tried>| -> f64 {
+            let c = control_at(ant);
+            if !knob {
+                return try_control(ant[0], c, points, tried).search;
+            }
+            // Charge balance by the knob: secant steps on ΔSoC from the best knob so far.
+            let mut ems = c.applied(&self.config.ems);
+            let mut run = |k: f64, points: &mut Vec<InnerPoint>, tried: &mut Vec<Tried>| {
+                KNOB.set(&mut ems, k);
+                try_control(ant[0], RuleControl::of(&ems), points, tried)
+            };
+            let mut k0 = knob_guess.clamp(k_lo, k_hi);
+            let mut t0 = run(k0, points, tried);
+            let mut best = (t0.objective, k0, t0.ok);
+            // ΔSoC aimed at: 0, or near the top of the band when a charge-sustaining run
+            // breaks another constraint (a higher SoC at the last braking lowers its
+            // charging current: the C-rate edge of a small pack).
+            let retarget = |t: &Tried| t.dsoc.abs() < eps && !t.others_ok;
+            let mut target = if retarget(&t0) {
+                KNOB_HIGH_TARGET * eps
+            } else {
+                0.0
+            };
+            let first = if t0.dsoc < target {
+                KNOB_FIRST_STEP
+            } else {
+                -KNOB_FIRST_STEP
+            };
+            let mut k1 = (k0 + first).clamp(k_lo, k_hi);
+            for _ in 1..knob_evaluations {
+                if t0.ok || !t0.dsoc.is_finite() || k1 == k0 {
+                    break;
+                }
+                if !polish && t0.fuel_corrected > knob_best * (1.0 + KNOB_HOPELESS_MARGIN) {
+                    break;
+                }
+                let t1 = run(k1, points, tried);
+                if t1.objective < best.0 {
+                    best = (t1.objective, k1, t1.ok);
+                }
+                if retarget(&t1) {
+                    target = KNOB_HIGH_TARGET * eps;
+                }
+                let slope = (t1.dsoc - t0.dsoc) / (k1 - k0);
+                let next = if slope > 0.0 && slope.is_finite() {
+                    k1 - (t1.dsoc - target) / slope
+                } else {
+                    k1 + 2.0 * (k1 - k0)
+                };
+                (k0, t0) = (k1, t1);
+                k1 = next.clamp(k_lo, k_hi);
+            }
+            if best.2 && best.0 < knob_best {
+                (knob_best, knob_guess) = (best.0, best.1);
+            }
+            best.0
+        };
         while opt.termination().is_none() {
             // A hopeless design: no run of the initial archive met eq. 22, eq. 23 and the driving
             // power (its pack is too small for the cycle's braking whatever the rules do), so the
@@ -276,63 +348,20 @@ impl Study {
             let ants = opt.ask();
             let costs: Vec<f64> = ants
                 .iter()
-                .map(|ant| {
-                    let c = control_at(ant);
-                    if !knob {
-                        return try_control(ant[0], c, &mut points, &mut tried).search;
-                    }
-                    // Charge balance by the knob: secant steps on ΔSoC from the best knob so far.
-                    let mut ems = c.applied(&self.config.ems);
-                    let mut run = |k: f64, points: &mut Vec<InnerPoint>, tried: &mut Vec<Tried>| {
-                        KNOB.set(&mut ems, k);
-                        try_control(ant[0], RuleControl::of(&ems), points, tried)
-                    };
-                    let mut k0 = knob_guess.clamp(k_lo, k_hi);
-                    let mut t0 = run(k0, &mut points, &mut tried);
-                    let mut best = (t0.objective, k0, t0.ok);
-                    // ΔSoC aimed at: 0, or near the top of the band when a charge-sustaining run
-                    // breaks another constraint (a higher SoC at the last braking lowers its
-                    // charging current: the C-rate edge of a small pack).
-                    let retarget = |t: &Tried| t.dsoc.abs() < eps && !t.others_ok;
-                    let mut target = if retarget(&t0) {
-                        KNOB_HIGH_TARGET * eps
-                    } else {
-                        0.0
-                    };
-                    let first = if t0.dsoc < target {
-                        KNOB_FIRST_STEP
-                    } else {
-                        -KNOB_FIRST_STEP
-                    };
-                    let mut k1 = (k0 + first).clamp(k_lo, k_hi);
-                    for _ in 1..knob_evaluations {
-                        if t0.ok || !t0.dsoc.is_finite() || k1 == k0 {
-                            break;
-                        }
-                        let t1 = run(k1, &mut points, &mut tried);
-                        if t1.objective < best.0 {
-                            best = (t1.objective, k1, t1.ok);
-                        }
-                        if retarget(&t1) {
-                            target = KNOB_HIGH_TARGET * eps;
-                        }
-                        let slope = (t1.dsoc - t0.dsoc) / (k1 - k0);
-                        let next = if slope > 0.0 && slope.is_finite() {
-                            k1 - (t1.dsoc - target) / slope
-                        } else {
-                            k1 + 2.0 * (k1 - k0)
-                        };
-                        (k0, t0) = (k1, t1);
-                        k1 = next.clamp(k_lo, k_hi);
-                    }
-                    if best.2 && best.0 < knob_best {
-                        (knob_best, knob_guess) = (best.0, best.1);
-                    }
-                    best.0
-                })
+                .map(|ant| evaluate(ant, &mut points, &mut tried))
                 .collect();
             opt.tell(&costs)
                 .map_err(|e| SimError::invalid("inner optimizer", e, "one cost per ant"))?;
+        }
+        if vector && polish && knob {
+            if let Some(best) = opt.best().map(|(x, f)| (x.to_vec(), f)) {
+                compass_search(
+                    &bounds,
+                    best,
+                    COMPASS_EVALUATIONS_PER_PARAMETER * bounds.len(),
+                    |y| evaluate(y, &mut points, &mut tried),
+                );
+            }
         }
         let (mut x, mut c, mut f) = if vector {
             // The best by the inner objective of everything tried.
@@ -448,5 +477,43 @@ impl Study {
             evaluations: tried.len(),
             points,
         })
+    }
+}
+
+/// Compass search (Kolda, Lewis & Torczon 2003) from `start` (point, cost) within `bounds`: each
+/// coordinate in turn ± its step (first 10 % of its range), the first better point taken; all
+/// steps halved after a pass without improvement; at most `budget` candidates.
+fn compass_search(
+    bounds: &[(f64, f64)],
+    start: (Vec<f64>, f64),
+    budget: usize,
+    mut cost: impl FnMut(&[f64]) -> f64,
+) {
+    let (mut x, mut best) = start;
+    let mut steps: Vec<f64> = bounds.iter().map(|&(lo, hi)| 0.1 * (hi - lo)).collect();
+    let mut spent = 0;
+    while spent < budget {
+        let mut improved = false;
+        'pass: for i in 0..x.len() {
+            for sign in [1.0, -1.0] {
+                let mut y = x.clone();
+                y[i] = (x[i] + sign * steps[i]).clamp(bounds[i].0, bounds[i].1);
+                if y[i] == x[i] {
+                    continue;
+                }
+                if spent == budget {
+                    break 'pass;
+                }
+                spent += 1;
+                let c = cost(&y);
+                if c < best {
+                    (x, best, improved) = (y, c, true);
+                    break;
+                }
+            }
+        }
+        if !improved {
+            steps.iter_mut().for_each(|s| *s *= 0.5);
+        }
     }
 }

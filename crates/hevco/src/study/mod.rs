@@ -373,20 +373,59 @@ impl Study {
             tau_s: tuned.tau_s,
             control: tuned.control,
         };
-        match self.outcome(&point) {
-            Ok(o) => Evaluation {
+        match self.score(&point) {
+            Ok(([fuel, fuel_corrected, cost_eur, objective], feasible)) => Evaluation {
                 index,
                 design: point,
-                fuel_l_per_100km: o.fuel_l_per_100km,
-                fuel_l_per_100km_corrected: o.fuel_l_per_100km_corrected,
-                cost_eur: o.cost_eur,
-                objective: o.objective,
-                feasible: o.all_ok,
+                fuel_l_per_100km: fuel,
+                fuel_l_per_100km_corrected: fuel_corrected,
+                cost_eur,
+                objective,
+                feasible,
                 inner_evaluations: n_inner,
                 cached: false,
             },
             Err(_) => unbuildable(n_inner),
         }
+    }
+
+    /// What the outer loop keeps of a design point, as [`Study::outcome`] gives it: `[fuel, corrected
+    /// fuel, cost, objective]` and feasibility; without the performance figures when they are not
+    /// required (they then enter neither the objective nor the feasibility, and cost about 5 % of a
+    /// default study's time: `perf record` of `hevco optimize`).
+    fn score(&self, point: &DesignPoint) -> Result<([f64; 4], bool), SimError> {
+        if self.config.performance.enabled {
+            let o = self.outcome(point)?;
+            return Ok((
+                [
+                    o.fuel_l_per_100km,
+                    o.fuel_l_per_100km_corrected,
+                    o.cost_eur,
+                    o.objective,
+                ],
+                o.all_ok,
+            ));
+        }
+        let (vehicle, mix) = self.simulate_mix(point)?;
+        let cost = powertrain_cost(&vehicle, &self.config.cost).total;
+        let unused = Performance {
+            accel_0_100_s: None,
+            top_speed_ice_kmh: f64::NAN,
+            top_speed_hybrid_kmh: f64::NAN,
+            gradeability_pct: f64::NAN,
+            gradeability_speed_kmh: f64::NAN,
+        };
+        let objective = self.outer_objective(cost, &mix, &unused);
+        let feasible = mix.summaries.iter().all(|s| s.constraints.all_ok());
+        Ok((
+            [
+                mix.fuel_l_per_100km,
+                mix.fuel_l_per_100km_corrected,
+                cost,
+                objective,
+            ],
+            feasible,
+        ))
     }
 
     /// Evaluates the outer candidates `ants` (indices `first`, `first + 1`, …) in parallel; sizes that
