@@ -173,7 +173,7 @@ impl Observer<StudyState> for ProgressBar<'_> {
 /// (one more run of each: the study keeps no controller output).
 fn study_tables(study: &Study, result: &StudyResult, bounds: &hevco::config::Bounds) -> Result<String> {
     let mut tables = report::tables_markdown(result, bounds);
-    if result.controller.strategy == hevco_sim::control::Strategy::Ecms {
+    if result.controller.ecms().is_some() {
         let s_of = |p: &DesignPoint| -> Result<String> {
             let run = hevco::simulate::simulate_design(study, p, false)?;
             Ok(run

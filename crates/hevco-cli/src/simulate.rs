@@ -31,9 +31,10 @@ pub struct SimulateArgs {
     /// minimisation, its equivalence factor found for charge sustaining unless --ecms-s), `dp` (the
     /// global optimum by dynamic programming: the fuel lower bound of the design).
     /// Example: `hevco simulate --ems dp --dp-soc-points 401`.
-    #[arg(long, value_parser = ["rule", "ecms", "dp"])]
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(Strategy::ALL.map(Strategy::name)))]
     ems: Option<String>,
-    /// DP: SoC grid points over the window of eq. 22 (default: `[controller.dp] n_soc`, 201).
+    /// DP: SoC grid points over the window of eq. 22 (default: `[controller.dp] n_soc` when the config's
+    /// strategy is `dp`, else 201).
     #[arg(long)]
     dp_soc_points: Option<usize>,
     /// DP: engine-power points per step, from 0 to the engine's maximum at that speed (default 51).
@@ -76,48 +77,40 @@ fn source(flag: bool) -> &'static str {
 fn apply_controller_flags(a: &SimulateArgs, config: &mut Config) -> Result<()> {
     let c = &mut config.controller;
     if let Some(e) = &a.ems {
-        c.strategy = e.parse()?;
+        *c = c.with_strategy(e.parse()?);
     }
-    let (name, from) = (c.strategy.name(), source(a.ems.is_some()));
+    let strategy = c.strategy();
+    let (name, from) = (strategy.name(), source(a.ems.is_some()));
     let refuse = |flag: &str, belongs: &str| {
         anyhow::anyhow!(
             "{flag}: applies to {belongs} only, and the controller is `{name}` (from {from}); allowed: drop {flag}, or choose that controller with --ems"
         )
     };
-    if a.tau_s.is_some() && c.strategy != Strategy::Rule {
+    if a.tau_s.is_some() && strategy != Strategy::Rule {
         return Err(refuse(
             "--tau-s",
             "the rule-based controller (`--ems rule`, the τ of its low-pass filter)",
         ));
     }
-    if a.ecms_s.is_some() && c.strategy != Strategy::Ecms {
+    if a.ecms_s.is_some() && strategy != Strategy::Ecms {
         return Err(refuse("--ecms-s", "ECMS (`--ems ecms`, its equivalence factor)"));
     }
     for (flag, given) in [
         ("--dp-soc-points", a.dp_soc_points.is_some()),
         ("--dp-control-points", a.dp_control_points.is_some()),
     ] {
-        if given && c.strategy != Strategy::Dp {
+        if given && strategy != Strategy::Dp {
             return Err(refuse(flag, "DP (`--ems dp`, its grid)"));
         }
     }
-    if let Some(s) = a.ecms_s {
-        c.ecms.s = Some(in_range(
-            "ecms-s",
-            Some(s),
-            s,
-            1e-3,
-            1e3,
-            "(W fuel per W battery)",
-        )?);
-    }
-    if let Some(n) = a.dp_soc_points {
-        c.dp.n_soc = in_range("dp-soc-points", Some(n as f64), 0.0, 5.0, 1e5, "points")? as usize;
-    }
-    if let Some(n) = a.dp_control_points {
-        c.dp.n_control = in_range("dp-control-points", Some(n as f64), 0.0, 2.0, 1e4, "points")? as usize;
-    }
-    Ok(())
+    hevco::config::args::set_controller_values(
+        c,
+        a.ecms_s,
+        a.dp_soc_points,
+        a.dp_control_points,
+        ["--ecms-s", "--dp-soc-points", "--dp-control-points"],
+    )
+    .map_err(anyhow::Error::msg)
 }
 
 /// `simulate`'s cycles: the `--cycle` names or files (one result each; a `@WEIGHT` is refused: weights

@@ -87,3 +87,43 @@ fn study_with_ecms_controller_and_dp_reference() {
     let tables = std::fs::read_to_string(out.join("tables.md")).unwrap();
     assert!(tables.contains("global optimum"), "{tables}");
 }
+
+#[test]
+fn the_config_holds_the_chosen_controllers_settings_and_ems_picks_another() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).unwrap();
+        path.display().to_string()
+    };
+    let misplaced = write(
+        "rule.toml",
+        "[controller]\nstrategy = \"rule\"\n[controller.dp]\nn_soc = 401\n",
+    );
+    let out = Command::cargo_bin("hevco")
+        .unwrap()
+        .args(["simulate", "--config", &misplaced])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    for part in ["rule.toml", "`dp`", "strategy is `rule`", "[dp_reference]"] {
+        assert!(err.contains(part), "{part}: {err}");
+    }
+    // The config's DP grid is the DP's; --ems dp over an ECMS config takes the DP's defaults.
+    let dp = write(
+        "dp.toml",
+        "[controller]\nstrategy = \"dp\"\n[controller.dp]\nn_soc = 101\n",
+    );
+    let own = simulate_json(&["--config", &dp]);
+    assert_eq!(own["controller"]["dp_soc_points"], 101);
+    let flag = simulate_json(&["--config", &dp, "--dp-soc-points", "51"]);
+    assert_eq!(flag["controller"]["dp_soc_points"], 51);
+    let ecms = write(
+        "ecms.toml",
+        "[controller]\nstrategy = \"ecms\"\n[controller.ecms]\ns_max = 15\n",
+    );
+    let switched = simulate_json(&["--config", &ecms, "--ems", "dp"]);
+    assert_eq!(switched["controller"]["dp_soc_points"], 201);
+    assert_eq!(switched, simulate_json(&["--ems", "dp"]));
+}

@@ -21,12 +21,14 @@ pub fn apply_controller_args(
 ) -> PyResult<()> {
     let c = &mut config.controller;
     if let Some(e) = ems {
-        c.strategy = e
+        let strategy = e
             .parse()
             .map_err(|_| value_error(format!("ems: got `{e}`; allowed: rule, ecms or dp")))?;
+        *c = c.with_strategy(strategy);
     }
+    let strategy = c.strategy();
     let (name, from) = (
-        c.strategy.name(),
+        strategy.name(),
         if ems.is_some() {
             "ems"
         } else {
@@ -38,40 +40,31 @@ pub fn apply_controller_args(
             "{arg}: applies to {belongs} only, and the controller is `{name}` (from {from}); allowed: drop {arg}, or choose that controller with ems"
         ))
     };
-    if tau_given && c.strategy != Strategy::Rule {
+    if tau_given && strategy != Strategy::Rule {
         return Err(refuse(
             "tau_s",
             "the rule-based controller (`ems=\"rule\"`, the τ of its low-pass filter)",
         ));
     }
-    if ecms_s.is_some() && c.strategy != Strategy::Ecms {
+    if ecms_s.is_some() && strategy != Strategy::Ecms {
         return Err(refuse("ecms_s", "ECMS (`ems=\"ecms\"`, its equivalence factor)"));
     }
     for (arg, given) in [
         ("dp_soc_points", dp_soc_points.is_some()),
         ("dp_control_points", dp_control_points.is_some()),
     ] {
-        if given && c.strategy != Strategy::Dp {
+        if given && strategy != Strategy::Dp {
             return Err(refuse(arg, "DP (`ems=\"dp\"`, its grid)"));
         }
     }
-    if let Some(s) = ecms_s {
-        c.ecms.s = Some(in_range(
-            "ecms_s",
-            Some(s),
-            s,
-            1e-3,
-            1e3,
-            "(W fuel per W battery)",
-        )?);
-    }
-    if let Some(n) = dp_soc_points {
-        c.dp.n_soc = in_range("dp_soc_points", Some(n as f64), 0.0, 5.0, 1e5, "points")? as usize;
-    }
-    if let Some(n) = dp_control_points {
-        c.dp.n_control = in_range("dp_control_points", Some(n as f64), 0.0, 2.0, 1e4, "points")? as usize;
-    }
-    Ok(())
+    hevco::config::args::set_controller_values(
+        c,
+        ecms_s,
+        dp_soc_points,
+        dp_control_points,
+        ["ecms_s", "dp_soc_points", "dp_control_points"],
+    )
+    .map_err(value_error)
 }
 
 /// A design value (or the config's default) checked against `[lo, hi]`, as the CLI's flags.

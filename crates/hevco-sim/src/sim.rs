@@ -7,8 +7,7 @@
 //! once and calls [`simulate_demand`] directly.
 
 use crate::control::prescribed::PrescribedPolicy;
-use crate::control::rules::RulePolicy;
-use crate::control::{ControllerRun, Strategy, StrategyConfig};
+use crate::control::{run_rules, ControllerRun, StrategyConfig};
 use crate::cycle::DriveCycle;
 use crate::ems::EmsParams;
 use crate::error::SimError;
@@ -93,18 +92,14 @@ pub fn simulate_with(
     options: &SimOptions,
 ) -> Result<SimResult, SimError> {
     match controller {
-        ControllerSpec::RuleBased(ems) => {
-            ems.validate()?;
-            run_loop(vehicle, &mut RulePolicy::new(vehicle, ems), ems, demand, options)
+        ControllerSpec::RuleBased(ems) => run_rules(vehicle, ems, demand, options),
+        ControllerSpec::Ecms { ecms, ems } => {
+            let ecms = StrategyConfig::Ecms { ecms: *ecms };
+            ecms.run(vehicle, ems, demand, options).map(|run| run.result)
         }
-        ControllerSpec::Ecms { ecms, ems } => match ecms.s {
-            Some(s) => crate::ecms::simulate_ecms(vehicle, ecms, s, ems, demand, options),
-            None => {
-                crate::ecms::ecms_charge_sustaining(vehicle, ecms, ems, demand, options).map(|run| run.result)
-            }
-        },
         ControllerSpec::Dp { dp, ems } => {
-            crate::dp::dp_optimal(vehicle, dp, ems, demand, options).map(|run| run.result)
+            let dp = StrategyConfig::Dp { dp: *dp };
+            dp.run(vehicle, ems, demand, options).map(|run| run.result)
         }
         ControllerSpec::Prescribed { pwr_ice_w, ems } => {
             ems.validate()?;
@@ -142,46 +137,24 @@ pub fn simulate_demand(
     simulate_with(vehicle, &ControllerSpec::RuleBased(*ems), demand, options)
 }
 
-/// Runs `vehicle` over `demand` with the controller of `strategy`; `ems` gives τ (rules only), SoC₀
-/// and the SoC window (every controller).
+/// Runs `vehicle` over `demand` with the controller of `strategy` ([`StrategyConfig::run`]); `ems`
+/// gives τ (rules only), SoC₀ and the SoC window (every controller).
 ///
 /// ```
 /// use hevco_sim::{control::StrategyConfig, cycle::DriveCycle, ems::*, sim::{run_controller, SimOptions}, vehicle::*};
 /// let v = Vehicle::new(&VehicleConfig::default(), hevco_sim::maps::default_engine_map(),
 ///     hevco_sim::maps::default_motor_map(), Design::PAPER_BEFORE).unwrap();
 /// let demand = WheelDemand::new(&v.config.body, &DriveCycle::nedc());
-/// let config = StrategyConfig { strategy: "ecms".parse().unwrap(), ..Default::default() };
+/// let config = StrategyConfig::defaults("ecms".parse().unwrap());
 /// let run = run_controller(&v, &config, &EmsParams::default(), &demand, &SimOptions::default()).unwrap();
 /// assert!(run.ecms_s.is_some());
 /// ```
 pub fn run_controller(
-    vehicle: &crate::vehicle::Vehicle,
+    vehicle: &Vehicle,
     strategy: &StrategyConfig,
     ems: &EmsParams,
-    demand: &crate::vehicle::WheelDemand,
+    demand: &WheelDemand,
     options: &SimOptions,
 ) -> Result<ControllerRun, SimError> {
-    match strategy.strategy {
-        Strategy::Rule => Ok(ControllerRun {
-            result: simulate_demand(vehicle, ems, demand, options)?,
-            ecms_s: None,
-            dp_predicted_fuel_g: None,
-        }),
-        Strategy::Ecms => {
-            let run = crate::ecms::ecms_charge_sustaining(vehicle, &strategy.ecms, ems, demand, options)?;
-            Ok(ControllerRun {
-                result: run.result,
-                ecms_s: Some(run.s),
-                dp_predicted_fuel_g: None,
-            })
-        }
-        Strategy::Dp => {
-            let run = crate::dp::dp_optimal(vehicle, &strategy.dp, ems, demand, options)?;
-            Ok(ControllerRun {
-                result: run.result,
-                ecms_s: None,
-                dp_predicted_fuel_g: Some(run.predicted_fuel_g),
-            })
-        }
-    }
+    strategy.run(vehicle, ems, demand, options)
 }

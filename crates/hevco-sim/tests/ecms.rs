@@ -109,9 +109,11 @@ fn run_controller_dispatches_every_strategy() {
     let options = SimOptions::default();
     let config: StrategyConfig =
         toml::from_str("strategy = \"ecms\"\n[ecms]\nn_candidates = 31\n").expect("valid config");
-    assert_eq!(config.strategy, Strategy::Ecms);
+    assert_eq!(config.strategy(), Strategy::Ecms);
+    let params = config.ecms().expect("the ECMS settings");
+    assert_eq!(params.n_candidates, 31);
     let ecms = run_controller(&vehicle, &config, &ems, &demand, &options).expect("valid run");
-    let direct = ecms_charge_sustaining(&vehicle, &config.ecms, &ems, &demand, &options).expect("valid run");
+    let direct = ecms_charge_sustaining(&vehicle, params, &ems, &demand, &options).expect("valid run");
     assert_eq!(ecms.result, direct.result);
     assert_eq!(ecms.ecms_s, Some(direct.s));
     let rule =
@@ -120,14 +122,12 @@ fn run_controller_dispatches_every_strategy() {
         rule.result,
         simulate_demand(&vehicle, &ems, &demand, &options).expect("valid run")
     );
-    let dp_config = StrategyConfig {
-        strategy: "dp".parse().expect("a strategy"),
+    let dp_config = StrategyConfig::Dp {
         dp: DpParams {
             n_soc: 51,
             n_control: 21,
             ..Default::default()
         },
-        ..Default::default()
     };
     let dp = run_controller(&vehicle, &dp_config, &ems, &demand, &options).expect("valid run");
     assert!(dp.dp_predicted_fuel_g.is_some() && dp.result.summary.constraints.all_ok());
@@ -177,4 +177,63 @@ fn bad_ecms_parameters_are_errors_naming_the_key() {
         .expect_err("invalid parameters");
         assert!(err.to_string().contains(key), "{err}");
     }
+}
+
+#[test]
+fn a_controller_config_holds_its_own_settings_only() {
+    let read = |text: &str| toml::from_str::<StrategyConfig>(text).map_err(|e| e.to_string());
+    assert_eq!(read(""), Ok(StrategyConfig::Rule));
+    assert_eq!(read("strategy = \"rule\"\n"), Ok(StrategyConfig::Rule));
+    assert_eq!(
+        read("strategy = \"dp\"\n"),
+        Ok(StrategyConfig::defaults(Strategy::Dp))
+    );
+    // Another controller's table is refused, naming it and what the strategy allows.
+    for (text, key, allowed) in [
+        (
+            "strategy = \"rule\"\n[dp]\nn_soc = 101\n",
+            "`dp`",
+            "`strategy` alone",
+        ),
+        ("[ecms]\ns_max = 5\n", "`ecms`", "`strategy` alone"),
+        (
+            "strategy = \"ecms\"\n[dp]\nn_soc = 101\n",
+            "`dp`",
+            "`strategy` and `ecms`",
+        ),
+    ] {
+        let err = read(text).expect_err(text);
+        assert!(err.contains(key) && err.contains(allowed), "{text}: {err}");
+    }
+    // ... unless it holds that controller's defaults (results folders' config.toml of earlier versions).
+    let defaults = "strategy = \"rule\"\n[dp]\nn_soc = 201\n[ecms]\ns_max = 20.0\n";
+    assert_eq!(read(defaults), Ok(StrategyConfig::Rule));
+    let err = read("strategy = \"dp\"\n[dp]\nn_sco = 101\n").expect_err("unknown key");
+    assert!(err.contains("n_sco") && err.contains("line 3"), "{err}");
+    let err = read("strategy = \"dp\"\nmystery = 1\n").expect_err("unknown key");
+    assert!(
+        err.contains("mystery") && err.contains("`strategy`, `ecms`, `dp`"),
+        "{err}"
+    );
+    // Written and read back: the tag and the chosen controller's table only.
+    for strategy in Strategy::ALL {
+        let config = StrategyConfig::defaults(strategy);
+        let text = toml::to_string(&config).expect("serialisable");
+        assert_eq!(
+            text.contains("[ecms]") || text.contains("[dp]"),
+            strategy.settings_key().is_some(),
+            "{text}"
+        );
+        assert_eq!(read(&text), Ok(config), "{text}");
+        let json = serde_json::to_string(&config).expect("serialisable");
+        assert_eq!(
+            serde_json::from_str::<StrategyConfig>(&json).ok(),
+            Some(config),
+            "{json}"
+        );
+    }
+    // A front-end's --ems: the settings kept for the same controller, the defaults for another.
+    let dp = read("strategy = \"dp\"\n[dp]\nn_soc = 101\n").expect("valid");
+    assert_eq!(dp.with_strategy(Strategy::Dp), dp);
+    assert_eq!(dp.with_strategy(Strategy::Rule), StrategyConfig::Rule);
 }

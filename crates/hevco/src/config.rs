@@ -33,6 +33,10 @@
 //! tune = ["tau_s", "engine_on_fraction", "engine_min_load_fraction",
 //!         "engine_max_load_fraction", "charge_trigger_soc", "charge_c_rate"]
 //! engine_on_fraction = [0.0, 0.6]
+//! [controller]                   # the energy management of the study (see hevco_sim::control)
+//! strategy = "rule"              # "rule", "ecms" (+ [controller.ecms]) or "dp" (+ [controller.dp])
+//! [dp_reference]                 # the DP fuel lower bound of the optimum (config/dp_reference.rs)
+//! enabled = true
 //! # [body] [transmission] [converters] [battery] [cost] [constraints]: see hevco-sim
 //! ```
 
@@ -47,10 +51,12 @@ use hevco_sim::transmission::TransmissionParams;
 use hevco_sim::vehicle::{BodyParams, ConverterParams, Design, VehicleConfig};
 
 pub use crate::objective::{FuelBasis, ObjectiveKind};
+pub use dp_reference::DpReferenceConfig;
 pub use maps::MapsConfig;
 pub use overrides::Overrides;
 
 pub mod args;
+mod dp_reference;
 mod hints;
 mod maps;
 mod overrides;
@@ -105,12 +111,14 @@ pub struct Config {
     pub cycles: Vec<CycleEntry>,
     /// The energy-management controller of the study: `strategy = "rule"` (the paper's rules with the
     /// low-pass filter, τ searched by the inner loop), `"ecms"` (equivalence factor found per run for
-    /// charge sustaining; no inner search) or `"dp"` (the global optimum of each design; slow), with
-    /// `[controller.ecms]` and `[controller.dp]` settings.
+    /// charge sustaining; no inner search; settings in `[controller.ecms]`) or `"dp"` (the global
+    /// optimum of each design; slow; settings in `[controller.dp]`); another controller's table is
+    /// refused.
     pub controller: hevco_sim::control::StrategyConfig,
-    /// Report how far the tuned controller of the optimum is from the DP fuel optimum (one DP run on
-    /// the primary cycle, ≈ 0.15 s).
-    pub dp_reference: bool,
+    /// How far the controller of the optimum is from the DP fuel optimum (one DP run on the primary
+    /// cycle, ≈ 0.15 s): `[dp_reference]` with `enabled` and the DP's settings, or the bool
+    /// `dp_reference = true/false` of earlier files ([`DpReferenceConfig`]).
+    pub dp_reference: DpReferenceConfig,
     /// Also run the sequential baseline (sizes with the initial control fixed, then the control
     /// tuned) and report it beside the co-design's optimum (≈ 250 runs + one tuning).
     pub sequential_baseline: bool,
@@ -239,7 +247,7 @@ impl Default for Config {
             performance: PerformanceConfig::default(),
             cycles: Vec::new(),
             controller: hevco_sim::control::StrategyConfig::default(),
-            dp_reference: true,
+            dp_reference: DpReferenceConfig::default(),
             sequential_baseline: true,
             safety_margins: SafetyMargins::default(),
             maps: MapsConfig::default(),
@@ -498,6 +506,9 @@ impl Config {
         self.outer.validate("outer")?;
         self.inner.validate("inner")?;
         self.control.validate(&self.ems)?;
+        let controller = self.controller.validate();
+        controller.map_err(|e| dp_reference::relocated(e, "", "controller."))?;
+        self.dp_reference.validate()?;
         let m = &self.mass;
         for (key, v) in [
             ("mass.ice_kg_per_kw", m.ice_kg_per_kw),

@@ -204,8 +204,7 @@ fn design_cell(o: &Outcome, strategy: hevco_sim::control::Strategy) -> String {
     let d = &o.design;
     let control = match strategy {
         hevco_sim::control::Strategy::Rule => format!("τ = {:.2} s", d.tau_s),
-        hevco_sim::control::Strategy::Ecms => "ECMS".to_string(),
-        hevco_sim::control::Strategy::Dp => "DP".to_string(),
+        other => other.name().to_uppercase(),
     };
     format!(
         "{:.1} kW engine · {:.2} kWh battery · {:.1} kW motor · {control}",
@@ -258,10 +257,9 @@ pub fn report_html(result: &StudyResult, tables_md: &str, svgs: &[(&str, &str)])
         escape(&format!("{:?}", result.objective).to_lowercase()),
         result.formulation.name(),
         result.seed,
-        match result.controller.strategy {
-            hevco_sim::control::Strategy::Rule => "nested ACO<sub>R</sub> (sizes outside, energy-management control inside)",
-            hevco_sim::control::Strategy::Ecms => "ACO<sub>R</sub> over the sizes, ECMS (equivalence factor found per design) as the controller",
-            hevco_sim::control::Strategy::Dp => "ACO<sub>R</sub> over the sizes, dynamic programming as the controller",
+        match result.controller {
+            hevco_sim::control::StrategyConfig::Rule => "nested ACO<sub>R</sub> (sizes outside, energy-management control inside)".to_string(),
+            other => format!("ACO<sub>R</sub> over the sizes, {} as the controller", escape(&other.describe())),
         }
     );
     if result.interrupted {
@@ -312,7 +310,7 @@ pub fn report_html(result: &StudyResult, tables_md: &str, svgs: &[(&str, &str)])
          <div class=\"v\">{} designs</div>\
          <div class=\"d\">{} · {} simulations</div></div>",
         ev.outer,
-        if result.controller.strategy == hevco_sim::control::Strategy::Rule {
+        if result.controller == hevco_sim::control::StrategyConfig::Rule {
             format!("{} inner (control) evaluations", ev.inner)
         } else {
             format!("{} controller runs", ev.inner)
@@ -333,12 +331,12 @@ pub fn report_html(result: &StudyResult, tables_md: &str, svgs: &[(&str, &str)])
     let _ = writeln!(
         out,
         "<dt>Before (initial design)</dt><dd>{}</dd>",
-        escape(&design_cell(b, result.controller.strategy))
+        escape(&design_cell(b, result.controller.strategy()))
     );
     let _ = writeln!(
         out,
         "<dt>After (optimum)</dt><dd>{}</dd>",
-        escape(&design_cell(a, result.controller.strategy))
+        escape(&design_cell(a, result.controller.strategy()))
     );
     let flags = |o: &Outcome| {
         let c = &o.constraints;

@@ -382,7 +382,7 @@ pub fn tables_markdown(result: &StudyResult, bounds: &Bounds) -> String {
         a.design.em_kw,
         paper_col(p.2)
     );
-    if result.controller.strategy == hevco_sim::control::Strategy::Rule {
+    if result.controller == hevco_sim::control::StrategyConfig::Rule {
         let _ = writeln!(
             t,
             "| τ (s) | Low-pass-filter time constant | {} | {} | {:.2} | {:.2} |{}",

@@ -9,7 +9,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use hevco_sim::control::Strategy;
+use hevco_sim::control::StrategyConfig;
 use hevco_sim::cost::powertrain_cost;
 use hevco_sim::error::SimError;
 use hevco_sim::performance::Performance;
@@ -115,13 +115,13 @@ pub fn simulate_design(
         fuel_corrected += weight * run.result.summary.fuel_l_per_100km_corrected;
         let mut report = RunReport::new(&vehicle, point.tau_s, &run.result.summary, cost);
         report.controller = ControllerInfo {
-            strategy: strategy.strategy.name().into(),
+            strategy: strategy.strategy().name().into(),
             formulation: ems.formulation.name().into(),
-            tau_s: (strategy.strategy == Strategy::Rule).then_some(point.tau_s),
+            tau_s: (*strategy == StrategyConfig::Rule).then_some(point.tau_s),
             ecms_s: run.ecms_s,
-            ecms_s_given: (strategy.strategy == Strategy::Ecms).then_some(strategy.ecms.s.is_some()),
-            dp_soc_points: (strategy.strategy == Strategy::Dp).then_some(strategy.dp.n_soc),
-            dp_control_points: (strategy.strategy == Strategy::Dp).then_some(strategy.dp.n_control),
+            ecms_s_given: strategy.ecms().map(|ecms| ecms.s.is_some()),
+            dp_soc_points: strategy.dp().map(|dp| dp.n_soc),
+            dp_control_points: strategy.dp().map(|dp| dp.n_control),
             dp_predicted_fuel_g: run.dp_predicted_fuel_g,
         };
         runs.push(WeightedRun { weight, run: report });

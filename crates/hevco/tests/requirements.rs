@@ -49,7 +49,7 @@ fn base() -> Config {
     Config {
         control: hevco::control::ControlConfig::paper(),
         sequential_baseline: false,
-        dp_reference: false,
+        dp_reference: hevco::config::DpReferenceConfig::off(),
         ..Config::default()
     }
 }

@@ -52,7 +52,7 @@ fn ten_seeds_agree_on_the_optimum_cost_within_half_a_percent() {
         .map(|seed| {
             let r = run(Config {
                 seed,
-                dp_reference: false,
+                dp_reference: hevco::config::DpReferenceConfig::off(),
                 sequential_baseline: false,
                 ..Config::default()
             });

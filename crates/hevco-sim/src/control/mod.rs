@@ -1,17 +1,26 @@
 //! The controllers, each behind the `Controller` trait of [`crate::step`] that the time loop is
 //! generic over: the paper's rules with the low-pass filter ([`rules`]), the ECMS ([`ecms`]), dynamic
 //! programming ([`dp`]) and a prescribed engine power per step ([`prescribed`]); [`candidates`] holds
-//! what the ECMS and the DP share. [`Strategy`] / [`StrategyConfig`] choose one for a study or a run
-//! ([`crate::sim::run_controller`]).
+//! what the ECMS and the DP share. [`StrategyConfig`] chooses one for a study or a run, with that
+//! controller's settings only (a serde-tagged enum: `strategy = "ecms"` and an `ecms` table), and
+//! [`StrategyConfig::run`] is the one dispatch over them ([`crate::sim::run_controller`] calls it);
+//! [`Strategy`] is the plain name (`--ems`).
 //!
-//! **Adding a controller**: a module here with its parameters (serde, `deny_unknown_fields`,
-//! `validate`) and a type implementing `crate::step::Controller` (`decide` returns the step's [`crate::step::Split`];
-//! [`crate::step::StepContext`] gives the limits), a variant of [`Strategy`] and a field of
-//! [`StrategyConfig`], and its arm in [`crate::sim::run_controller`] / [`crate::sim::simulate_with`].
+//! **Adding a controller** touches this folder only: a module here with its parameters (serde,
+//! `deny_unknown_fields`, `validate`) and a type implementing `crate::step::Controller` (`decide`
+//! returns the step's [`crate::step::Split`]; [`crate::step::StepContext`] gives the limits); in this
+//! file a variant of [`Strategy`] (with `ALL`, `name`, `settings_key`), a variant of
+//! [`StrategyConfig`] holding its parameters, their `Option` in `StrategyTable` and the check beside
+//! it, and its arm in each `match` of `impl StrategyConfig` (`defaults`, `strategy`, `validate`,
+//! `describe`, `run`) and in `Deref`. The compiler lists every one of them.
 
 use serde::{Deserialize, Serialize};
 
+use crate::ems::EmsParams;
 use crate::error::SimError;
+use crate::results::{SimOptions, SimResult};
+use crate::time_loop::run_loop;
+use crate::vehicle::{Vehicle, WheelDemand};
 
 pub(crate) mod candidates;
 pub mod dp;
@@ -44,6 +53,15 @@ impl Strategy {
             Strategy::Dp => "dp",
         }
     }
+
+    /// The key of its settings table in a [`StrategyConfig`] (`None`: settings elsewhere).
+    pub fn settings_key(self) -> Option<&'static str> {
+        match self {
+            Strategy::Rule => None,
+            Strategy::Ecms => Some("ecms"),
+            Strategy::Dp => Some("dp"),
+        }
+    }
 }
 
 impl std::str::FromStr for Strategy {
@@ -57,17 +75,242 @@ impl std::str::FromStr for Strategy {
     }
 }
 
-/// The controller of a study or a run, with the settings of each kind (a `[ems]`-style config
-/// section: `strategy = "ecms"`, `[ecms]`, `[dp]`; unknown keys rejected).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct StrategyConfig {
-    /// Which controller (default: the rules).
+/// The controller of a study or a run with its own settings, and no other controller's: a table
+/// `strategy = "ecms"` with an `ecms` table of [`crate::ecms::EcmsParams`], `strategy = "dp"` with a
+/// `dp` table of [`crate::dp::DpParams`], `strategy = "rule"` (the default, also when `strategy` is
+/// left out) with nothing else (its τ and rule parameters are [`crate::ems::EmsParams`]). Unknown keys
+/// are refused, and so is the table of a controller that is not the chosen one, unless it holds that
+/// controller's defaults only (as every configuration hevco wrote into a results folder before did).
+///
+/// ```
+/// use hevco_sim::control::{Strategy, StrategyConfig};
+/// let c: StrategyConfig = toml::from_str("strategy = \"dp\"\n[dp]\nn_soc = 101\n").unwrap();
+/// assert_eq!((c.strategy(), c.dp().map(|dp| dp.n_soc)), (Strategy::Dp, Some(101)));
+/// assert_eq!(toml::from_str::<StrategyConfig>("").unwrap(), StrategyConfig::Rule);
+/// let err = toml::from_str::<StrategyConfig>("strategy = \"rule\"\n[dp]\nn_soc = 101\n").unwrap_err();
+/// assert!(err.message().contains("`dp`") && err.message().contains("strategy = \"dp\""));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[serde(tag = "strategy", rename_all = "snake_case")]
+pub enum StrategyConfig {
+    /// The paper's rules ([`rules`]).
+    #[default]
+    Rule,
+    /// The ECMS ([`crate::ecms`]).
+    Ecms {
+        /// Its settings (the `ecms` table).
+        ecms: crate::ecms::EcmsParams,
+    },
+    /// Dynamic programming ([`crate::dp`]).
+    Dp {
+        /// Its settings (the `dp` table).
+        dp: crate::dp::DpParams,
+    },
+}
+
+/// The strategy of a [`StrategyConfig`] as a field, for readers of `config.strategy` from before it was
+/// an enum (through `Deref`); new code calls [`StrategyConfig::strategy`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StrategyName {
+    /// Which controller.
     pub strategy: Strategy,
-    /// ECMS settings (used when `strategy = "ecms"`).
-    pub ecms: crate::ecms::EcmsParams,
-    /// DP settings (used when `strategy = "dp"`).
-    pub dp: crate::dp::DpParams,
+}
+
+impl std::ops::Deref for StrategyConfig {
+    type Target = StrategyName;
+
+    fn deref(&self) -> &StrategyName {
+        match self.strategy() {
+            Strategy::Rule => &StrategyName {
+                strategy: Strategy::Rule,
+            },
+            Strategy::Ecms => &StrategyName {
+                strategy: Strategy::Ecms,
+            },
+            Strategy::Dp => &StrategyName {
+                strategy: Strategy::Dp,
+            },
+        }
+    }
+}
+
+/// The keys a controller table may hold, every controller's settings table optional: what
+/// [`StrategyConfig`] is read through (so that every key keeps its line in TOML errors) before the
+/// tables are checked against the strategy.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StrategyTable {
+    #[serde(default)]
+    strategy: Strategy,
+    ecms: Option<crate::ecms::EcmsParams>,
+    dp: Option<crate::dp::DpParams>,
+}
+
+impl<'de> Deserialize<'de> for StrategyConfig {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let table = StrategyTable::deserialize(deserializer)?;
+        let strategy = table.strategy;
+        // Another controller's table is refused unless it is that controller's defaults, which change
+        // nothing (the configurations hevco wrote into results folders before the tables were
+        // exclusive list every controller's defaults).
+        let given = [
+            (
+                Strategy::Ecms,
+                table.ecms.is_some_and(|e| e != Default::default()),
+            ),
+            (Strategy::Dp, table.dp.is_some_and(|d| d != Default::default())),
+        ];
+        let misplaced = given.iter().find(|(owner, given)| *given && *owner != strategy);
+        if let Some((owner, key)) = misplaced.and_then(|(o, _)| Some((o, o.settings_key()?))) {
+            let allowed = match strategy.settings_key() {
+                Some(key) => format!("`strategy` and `{key}`"),
+                None => "`strategy` alone".to_string(),
+            };
+            return Err(serde::de::Error::custom(format!(
+                "`{key}`: the settings of strategy = \"{owner}\", and the strategy is `{name}`; allowed for `{name}`: {allowed} (drop `{key}`, or set strategy = \"{owner}\")",
+                owner = owner.name(),
+                name = strategy.name(),
+            )));
+        }
+        Ok(match strategy {
+            Strategy::Rule => StrategyConfig::Rule,
+            Strategy::Ecms => StrategyConfig::Ecms {
+                ecms: table.ecms.unwrap_or_default(),
+            },
+            Strategy::Dp => StrategyConfig::Dp {
+                dp: table.dp.unwrap_or_default(),
+            },
+        })
+    }
+}
+
+impl StrategyConfig {
+    /// The controller `strategy` with its default settings.
+    pub fn defaults(strategy: Strategy) -> Self {
+        match strategy {
+            Strategy::Rule => StrategyConfig::Rule,
+            Strategy::Ecms => StrategyConfig::Ecms {
+                ecms: Default::default(),
+            },
+            Strategy::Dp => StrategyConfig::Dp {
+                dp: Default::default(),
+            },
+        }
+    }
+
+    /// Which controller this is.
+    pub fn strategy(&self) -> Strategy {
+        match self {
+            StrategyConfig::Rule => Strategy::Rule,
+            StrategyConfig::Ecms { .. } => Strategy::Ecms,
+            StrategyConfig::Dp { .. } => Strategy::Dp,
+        }
+    }
+
+    /// `strategy` with these settings when it is this controller, else with its defaults (a
+    /// front-end's `--ems` over the configuration's controller).
+    pub fn with_strategy(self, strategy: Strategy) -> Self {
+        if self.strategy() == strategy {
+            self
+        } else {
+            Self::defaults(strategy)
+        }
+    }
+
+    /// The ECMS settings, when this is the ECMS.
+    pub fn ecms(&self) -> Option<&crate::ecms::EcmsParams> {
+        match self {
+            StrategyConfig::Ecms { ecms } => Some(ecms),
+            _ => None,
+        }
+    }
+
+    /// The DP settings, when this is the DP.
+    pub fn dp(&self) -> Option<&crate::dp::DpParams> {
+        match self {
+            StrategyConfig::Dp { dp } => Some(dp),
+            _ => None,
+        }
+    }
+
+    /// Checks the settings (messages name `ecms.<key>`, `dp.<key>`).
+    pub fn validate(&self) -> Result<(), SimError> {
+        match self {
+            StrategyConfig::Rule => Ok(()),
+            StrategyConfig::Ecms { ecms } => ecms.validate(),
+            StrategyConfig::Dp { dp } => dp.validate(),
+        }
+    }
+
+    /// The controller and its settings in words (reports).
+    pub fn describe(&self) -> String {
+        match self {
+            StrategyConfig::Rule => "the paper's rules with the low-pass filter of eq. 13".to_string(),
+            StrategyConfig::Ecms { ecms } => match ecms.s {
+                Some(s) => format!("ECMS with the given equivalence factor s = {s}"),
+                None => format!(
+                    "ECMS, its equivalence factor s found for each run by bisection in [{}, {}] for charge sustaining",
+                    ecms.s_min, ecms.s_max
+                ),
+            },
+            StrategyConfig::Dp { dp } => format!(
+                "dynamic programming ({} SoC × {} engine-power points), the fuel optimum of each run",
+                dp.n_soc, dp.n_control
+            ),
+        }
+    }
+
+    /// Runs `vehicle` over `demand` with this controller; `ems` gives τ and the rule parameters (the
+    /// rules only), SoC₀ and the SoC window (every controller). The one dispatch over the
+    /// controllers ([`crate::sim::run_controller`]).
+    pub fn run(
+        &self,
+        vehicle: &Vehicle,
+        ems: &EmsParams,
+        demand: &WheelDemand,
+        options: &SimOptions,
+    ) -> Result<ControllerRun, SimError> {
+        Ok(match self {
+            StrategyConfig::Rule => ControllerRun {
+                result: run_rules(vehicle, ems, demand, options)?,
+                ecms_s: None,
+                dp_predicted_fuel_g: None,
+            },
+            StrategyConfig::Ecms { ecms } => {
+                let found = crate::ecms::ecms_charge_sustaining(vehicle, ecms, ems, demand, options)?;
+                ControllerRun {
+                    result: found.result,
+                    ecms_s: Some(found.s),
+                    dp_predicted_fuel_g: None,
+                }
+            }
+            StrategyConfig::Dp { dp } => {
+                let optimal = crate::dp::dp_optimal(vehicle, dp, ems, demand, options)?;
+                ControllerRun {
+                    result: optimal.result,
+                    ecms_s: None,
+                    dp_predicted_fuel_g: Some(optimal.predicted_fuel_g),
+                }
+            }
+        })
+    }
+}
+
+/// The paper's rules over `demand` (`ems` checked first).
+pub(crate) fn run_rules(
+    vehicle: &Vehicle,
+    ems: &EmsParams,
+    demand: &WheelDemand,
+    options: &SimOptions,
+) -> Result<SimResult, SimError> {
+    ems.validate()?;
+    run_loop(
+        vehicle,
+        &mut rules::RulePolicy::new(vehicle, ems),
+        ems,
+        demand,
+        options,
+    )
 }
 
 /// A run under a [`StrategyConfig`], with what the controller found.

@@ -12,6 +12,40 @@ pub fn range_error(v: f64, lo: f64, hi: f64, unit: &str) -> Option<String> {
     })
 }
 
+/// A front-end's ECMS and DP values (`--ecms-s`, `--dp-soc-points`, `--dp-control-points`, or
+/// Python's `ecms_s`, `dp_soc_points`, `dp_control_points`: their `names`, in that order), each checked
+/// against its range and set in `controller`'s settings when it is their controller (the front-end
+/// refuses them for another controller first).
+pub fn set_controller_values(
+    controller: &mut hevco_sim::control::StrategyConfig,
+    ecms_s: Option<f64>,
+    dp_soc_points: Option<usize>,
+    dp_control_points: Option<usize>,
+    names: [&str; 3],
+) -> Result<(), String> {
+    let checked = |name: &str, v: f64, lo: f64, hi: f64, unit: &str| match range_error(v, lo, hi, unit) {
+        Some(e) => Err(format!("{name}: {e}")),
+        None => Ok(v),
+    };
+    match controller {
+        hevco_sim::control::StrategyConfig::Ecms { ecms } => {
+            if let Some(s) = ecms_s {
+                ecms.s = Some(checked(names[0], s, 1e-3, 1e3, "(W fuel per W battery)")?);
+            }
+        }
+        hevco_sim::control::StrategyConfig::Dp { dp } => {
+            if let Some(n) = dp_soc_points {
+                dp.n_soc = checked(names[1], n as f64, 5.0, 1e5, "points")? as usize;
+            }
+            if let Some(n) = dp_control_points {
+                dp.n_control = checked(names[2], n as f64, 2.0, 1e4, "points")? as usize;
+            }
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
 /// A cycle argument `FILE[@WEIGHT]` split into the file and its weight (`None` without `@`); the
 /// weight must be a number > 0.
 pub fn split_cycle_weight(spec: &str) -> Result<(&str, Option<f64>), String> {

@@ -1,17 +1,23 @@
 //! "Did you mean" hints for unknown keys of the study file: the closest key of the same section
 //! (`smax` → `s_max` in `[controller.ecms]`), else the section a misplaced key belongs to (a top-level
-//! `ice_kw = 50` → `[design]` or `[bounds]`).
+//! `ice_kw = 50` → `[design]` or `[bounds]`); and for a `[controller.dp]` under another strategy, where
+//! the DP reference's settings go (`[dp_reference]`).
 
+use hevco_sim::control::{Strategy, StrategyConfig};
 use hevco_sim::error::SimError;
 
 use super::Config;
 
 /// Every key of the default configuration with its section (`""` for the top level, `controller.ecms`
-/// for nested sections).
+/// for nested sections), and the keys of every controller's `[controller]` (each strategy with its
+/// defaults).
 fn known_keys() -> Vec<(String, String)> {
     fn walk(table: &toml::Table, section: &str, out: &mut Vec<(String, String)>) {
         for (k, v) in table {
-            out.push((section.to_string(), k.clone()));
+            let entry = (section.to_string(), k.clone());
+            if !out.contains(&entry) {
+                out.push(entry);
+            }
             if let toml::Value::Table(t) = v {
                 let sub = if section.is_empty() {
                     k.clone()
@@ -25,6 +31,11 @@ fn known_keys() -> Vec<(String, String)> {
     let mut keys = Vec::new();
     if let Ok(toml::Value::Table(top)) = toml::Value::try_from(Config::default()) {
         walk(&top, "", &mut keys);
+    }
+    for strategy in Strategy::ALL {
+        if let Ok(toml::Value::Table(t)) = toml::Value::try_from(StrategyConfig::defaults(strategy)) {
+            walk(&t, "controller", &mut keys);
+        }
     }
     keys
 }
@@ -42,6 +53,12 @@ pub(super) fn with_hint(err: SimError) -> SimError {
     let SimError::Parse { location, message } = err else {
         return err;
     };
+    if message.starts_with("`dp`: the settings of strategy") {
+        let message = format!(
+            "{message}; the study's DP reference has settings of its own: `[dp_reference]` (`enabled`, `n_soc`, `hard_c_rate_limit`, …)"
+        );
+        return SimError::Parse { location, message };
+    }
     let Some(rest) = message.strip_prefix("unknown field `") else {
         return SimError::Parse { location, message };
     };

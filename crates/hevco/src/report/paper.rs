@@ -35,7 +35,7 @@ pub(super) fn controller_sentence(
     bounds: &Bounds,
 ) -> String {
     use hevco_sim::control::Strategy;
-    match c.strategy {
+    match c.strategy() {
         Strategy::Rule if tuned.is_empty() => "the paper's rules with the initial control fixed (no inner search)".to_owned(),
         Strategy::Rule if tuned.len() > 1 => format!(
             "the paper's rules with the low-pass filter of eq. 13 and a control vector searched by the inner ACO_R: {} (τ in [{}, {}] s; see the control-vector table)",
@@ -47,16 +47,6 @@ pub(super) fn controller_sentence(
             "the paper's rules with the low-pass filter of eq. 13, its τ searched by the inner ACO_R in [{}, {}] s",
             bounds.tau_s[0], bounds.tau_s[1]
         ),
-        Strategy::Ecms => match c.ecms.s {
-            Some(s) => format!("ECMS with the equivalence factor s = {s} (given; no inner search)"),
-            None => format!(
-                "ECMS, its equivalence factor s found for each design by bisection in [{}, {}] for charge sustaining (no inner search; τ unused)",
-                c.ecms.s_min, c.ecms.s_max
-            ),
-        },
-        Strategy::Dp => format!(
-            "dynamic programming ({} SoC × {} engine-power points), the fuel optimum of each design (no inner search; τ unused)",
-            c.dp.n_soc, c.dp.n_control
-        ),
+        _ => format!("{} (no inner search; τ unused)", c.describe()),
     }
 }

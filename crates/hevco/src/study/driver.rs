@@ -125,7 +125,7 @@ impl Study {
         }
         let dp_reference = self.dp_reference(&after);
         let sequential = if self.config.sequential_baseline
-            && self.config.controller.strategy == Strategy::Rule
+            && self.config.controller == hevco_sim::control::StrategyConfig::Rule
             && !self.config.control.tune.is_empty()
         {
             Some(self.sequential()?)

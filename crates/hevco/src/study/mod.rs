@@ -31,7 +31,7 @@ use hevco_sim::error::SimError;
 use hevco_sim::motor::MotorMap;
 use hevco_sim::performance::{performance, Performance};
 use hevco_sim::sim::run_controller;
-use hevco_sim::sim::{simulate_demand, Constraints, SimOptions, SimResult, SimSummary};
+use hevco_sim::sim::{Constraints, SimOptions, SimResult, SimSummary};
 use hevco_sim::vehicle::{Design, Vehicle, VehicleConfig, WheelDemand};
 
 use crate::binding::{self, constraint_margins, Binding, BindingKind, Margin};
@@ -257,10 +257,7 @@ impl Study {
         record_trace: bool,
     ) -> Result<SimResult, SimError> {
         let options = self.options(record_trace);
-        match self.config.controller.strategy {
-            Strategy::Rule => simulate_demand(vehicle, ems, demand, &options),
-            _ => Ok(run_controller(vehicle, &self.config.controller, ems, demand, &options)?.result),
-        }
+        Ok(run_controller(vehicle, &self.config.controller, ems, demand, &options)?.result)
     }
 
     fn run_mix(

@@ -4,17 +4,16 @@
 use super::*;
 
 impl Study {
-    /// The DP optimum of `outcome`'s design on the primary cycle, against its controller's fuel.
+    /// The DP optimum of `outcome`'s design on the primary cycle, against its controller's fuel; the
+    /// DP has the settings of `[dp_reference]`, never the controller's (also when that is the DP).
     pub fn dp_reference(&self, outcome: &Outcome) -> Option<DpReference> {
-        if !self.config.dp_reference {
+        let reference = &self.config.dp_reference;
+        if !reference.enabled {
             return None;
         }
         let vehicle = self.vehicle(outcome.design.design()).ok()?;
         let demand = &self.demands(&vehicle)[0];
-        let strategy = hevco_sim::control::StrategyConfig {
-            strategy: Strategy::Dp,
-            ..self.config.controller
-        };
+        let strategy = hevco_sim::control::StrategyConfig::Dp { dp: reference.dp };
         let run = run_controller(
             &vehicle,
             &strategy,
@@ -40,7 +39,7 @@ impl Study {
             fuel_l_per_100km_controller_corrected: own_corrected,
             fuel_l_per_100km_dp_corrected: dp_corrected,
             gap_pct_corrected: gap(own_corrected, dp_corrected),
-            dp_hard_c_rate_limit: strategy.dp.hard_c_rate_limit,
+            dp_hard_c_rate_limit: reference.dp.hard_c_rate_limit,
         })
     }
 

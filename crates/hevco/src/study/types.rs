@@ -198,7 +198,7 @@ pub struct DpReference {
     /// compares them at equal stored energy.
     #[serde(default)]
     pub gap_pct_corrected: f64,
-    /// The DP took eq. 23 as a hard limit (`[controller.dp] hard_c_rate_limit`, default true);
+    /// The DP took eq. 23 as a hard limit (`[dp_reference] hard_c_rate_limit`, default true);
     /// false: it solved the study's formulation.
     #[serde(default)]
     pub dp_hard_c_rate_limit: bool,
@@ -241,7 +241,7 @@ pub struct StudyResult {
     pub margins_before: Vec<Margin>,
     /// Why the outer search stopped.
     pub termination: String,
-    /// The optimum's controller against the DP fuel optimum (when `dp_reference` is on).
+    /// The optimum's controller against the DP fuel optimum (when `[dp_reference] enabled`).
     pub dp_reference: Option<DpReference>,
     /// The sequential baseline: sizes with the initial control fixed, then the control tuned (when
     /// `sequential_baseline` is on and the rules' control is tuned).
