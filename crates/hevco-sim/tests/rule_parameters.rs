@@ -137,3 +137,104 @@ fn below_the_ev_speed_the_demand_alone_does_not_start_the_engine() {
         "{electric_below} / {engine_above}"
     );
 }
+
+/// The rules with the filter following the demand exactly (α = 1 − e^(−100) = 1) and no SoC
+/// hysteresis charging on the NEDC (the big design's SoC stays above 0.7), so that the engine command
+/// is the step's traction demand; switch-on at 12 % of 84 kW.
+fn demand_following(engine_off_ratio: f64) -> EmsParams {
+    EmsParams {
+        tau_s: 0.01,
+        engine_on_fraction: 0.12,
+        engine_off_ratio,
+        charge_trigger_soc: 0.7,
+        ..EmsParams::default()
+    }
+}
+
+#[test]
+fn the_switch_off_ratio_is_the_engines_hysteresis() {
+    // P_on = 10.08 kW: the NEDC's 100 km/h cruise (8.68 kW) lies between ½·P_on and P_on.
+    let pwr_on_w = 0.12 * 84_000.0;
+    for ratio in [0.5, 0.8, 1.0] {
+        let (_, r) = run(BIG, demand_following(ratio));
+        let t = r.trace.unwrap();
+        assert!(t.soc.iter().all(|&s| s > 0.7), "no hysteresis charging");
+        let mut band = 0;
+        for i in 1..t.len() {
+            let p = t.pwr_demand_w[i];
+            if p <= 0.0 || p >= pwr_on_w {
+                continue;
+            }
+            let was_on = t.pwr_ice_w[i - 1] > 0.0;
+            let on = t.pwr_ice_w[i] > 0.0;
+            if !was_on {
+                assert!(!on, "ratio {ratio}, step {i}: {p} W < P_on started the engine");
+            } else if p >= ratio * pwr_on_w {
+                band += 1;
+                assert!(on, "ratio {ratio}, step {i}: {p} W ≥ {ratio}·P_on stopped it");
+            } else {
+                assert!(!on, "ratio {ratio}, step {i}: {p} W < {ratio}·P_on kept it on");
+            }
+        }
+        if ratio < 1.0 {
+            assert!(
+                band > 0,
+                "ratio {ratio}: the NEDC has demand between the thresholds"
+            );
+        } else {
+            assert_eq!(band, 0, "no hysteresis at ratio 1");
+        }
+    }
+    // ½ is the rule of earlier versions: the default.
+    assert_eq!(EmsParams::default().engine_off_ratio, 0.5);
+}
+
+#[test]
+fn braking_at_speed_charges_with_the_engine_and_only_there() {
+    let pwr_bc_w = 0.1 * 84_000.0;
+    let on = EmsParams {
+        brake_charge_fraction: 0.1,
+        brake_charge_speed_m_s: 22.0,
+        ..demand_following(0.5)
+    };
+    let (demand, r) = run(BIG, on);
+    let t = r.trace.unwrap();
+    let (mut charged, mut below) = (0, 0);
+    for (i, step) in demand.steps.iter().enumerate() {
+        if step.pwr_wheel_w > 0.0 || step.spd_wheel_rad_s <= 0.0 {
+            continue;
+        }
+        let soc_before = if i == 0 { on.soc_initial } else { t.soc[i - 1] };
+        if step.speed_mean_mps >= 22.0 && soc_before < on.soc_max {
+            // The engine delivers its braking-charge power (the motor's room allows 8.4 kW here:
+            // the NEDC's braking from high speed asks at most 27 kW of a 97 kW motor).
+            assert!(
+                (t.pwr_ice_w[i] - pwr_bc_w).abs() < 1e-6,
+                "step {i}: {} W",
+                t.pwr_ice_w[i]
+            );
+            assert_eq!(t.mode[i], Mode::HybridCharging as u8, "step {i}");
+            // Engine and braking power both go into the battery: the motor regenerates their sum.
+            assert!(
+                (t.pwr_em_w[i] - (step.pwr_wheel_w - pwr_bc_w)).abs() < 1e-6,
+                "step {i}"
+            );
+            charged += 1;
+        } else {
+            assert_eq!(
+                t.pwr_ice_w[i], 0.0,
+                "step {i}: below the speed the engine stays off"
+            );
+            below += 1;
+        }
+    }
+    assert!(
+        charged >= 10 && below > 0,
+        "{charged} braking steps at speed, {below} below"
+    );
+    // Off (the paper's rules): no engine while braking, more charge left at the end with it on.
+    let (_, off) = run(BIG, demand_following(0.5));
+    let ot = off.trace.unwrap();
+    assert!((0..ot.len()).all(|i| ot.pwr_demand_w[i] > 0.0 || ot.pwr_ice_w[i] == 0.0));
+    assert!(r.summary.soc_final > off.summary.soc_final);
+}

@@ -4,11 +4,12 @@
 //! rules apply it (`hevco-sim/src/control/rules.rs`).
 //!
 //! The paper tunes τ alone (`tune = ["tau_s"]`, which gives today's inner loop bit for bit). The
-//! default tunes τ with the engine-on threshold, the load-point limits (minimum and maximum engine
-//! load) and the SoC-hysteresis charging (trigger level and charging C-rate): with τ alone the tuned
-//! rules of the default optimum burn 17.8 % more than dynamic programming on the same design, with the
-//! vector within 5 % (README, "Controller co-design"). The pure-electric speed threshold is offered but
-//! not tuned by default.
+//! default tunes τ with the engine-on threshold and its switch-off ratio, the load-point limits
+//! (minimum and maximum engine load), the SoC-hysteresis charging (trigger level and charging C-rate)
+//! and the engine's charging while braking at speed: with τ alone the tuned rules of the default
+//! optimum burn 17.8 % more than dynamic programming on the same design, with the vector 4.75 %
+//! (README, "Controller co-design"). The pure-electric speed threshold and the braking-charge speed
+//! (22 m/s) are offered but not tuned by default.
 //!
 //! **Search.** `engine_min_load_fraction`, when tuned, is the *knob* of charge sustaining: for every
 //! candidate of the other n parameters the inner loop sets it by secant steps on ΔSoC (at most
@@ -19,7 +20,11 @@
 //! solutions and the search tries `evaluations_per_parameter · n` candidates for each design of the
 //! outer loop; the optimum and `hevco tune` get the larger `polish_*` budget (the optimum keeps its
 //! control if the polished one is not better). The search starts from the `[ems]` values and from
-//! `[[control.starts]]`: each is one solution of the initial archive. τ alone (`tune = ["tau_s"]`)
+//! `[[control.starts]]`: each is one solution of the initial archive (two by default: load-point
+//! shifting with motor assist; and the same with a higher minimum load, the engine off below 70 % of
+//! its switch-on threshold and braking charge at 20 % of rated power, the shape dynamic programming
+//! takes at the NEDC's C-rate edge). In the polish a compass search refines ACO_R's best
+//! (`crate::study::COMPASS_EVALUATIONS_PER_PARAMETER`). τ alone (`tune = ["tau_s"]`)
 //! is the paper's search with the `[inner]` settings, bit for bit as before the vector existed.
 
 use serde::{Deserialize, Serialize};

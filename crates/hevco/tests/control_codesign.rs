@@ -1,7 +1,8 @@
 //! Issue 13: the control vector against dynamic programming, τ alone as the paper's inner loop, and
 //! the sequential baseline. Figures measured with `hevco tune --ice-kw 60 --batt-kwh 15 --em-kw 70
-//! --cycle C --json` (gap to DP, %): NEDC 1.14, UDDS 3.49, HWFET 2.42, WLTC class 3a 4.16 with the
-//! vector; 19.63, 18.75, 24.93, 20.46 with τ alone.
+//! --cycle C --json` (gap to DP, %): NEDC 1.28, UDDS 2.41, HWFET 2.17, WLTC class 3a 3.99 with the
+//! vector (session 4, before the switch-off ratio and the braking charge: 1.14, 3.49, 2.42, 4.16);
+//! 19.63, 18.75, 24.93, 20.46 with τ alone.
 
 use std::ops::ControlFlow;
 
@@ -48,7 +49,7 @@ fn tuned_rules_are_within_five_percent_of_dp_on_four_cycles() {
         let (ok, gap) = tune_gap(Config::default(), cycle.clone());
         eprintln!("{name}: vector gap {gap:.2} %");
         assert!(ok, "{name}: constraints broken");
-        assert!(gap <= 5.0, "{name}: gap {gap:.2} % (measured ≤ 4.16 %)");
+        assert!(gap <= 5.0, "{name}: gap {gap:.2} % (measured ≤ 3.99 %)");
         let paper = Config {
             control: ControlConfig::paper(),
             ..Config::default()
@@ -83,24 +84,25 @@ fn default_study_keeps_the_cost_optimum_and_cuts_its_fuel_and_beats_the_sequenti
         .unwrap();
     assert!(r.after.all_ok);
     // Tuning more never loses a design τ alone keeps: the same cost optimum as the paper's loop
-    // (the C-rate edge of the battery, 7.27 kWh), with less fuel (2.976 against 3.193 L/100 km).
+    // (the C-rate edge of the battery, 7.24 kWh: the same 144 cells as 7.27), with less fuel (2.839
+    // against 3.193 L/100 km).
     assert_eq!(r.after.cost_eur, 14833.884328661352);
     assert!(
-        r.after.fuel_l_per_100km < 0.95 * 3.1934484416546205,
+        r.after.fuel_l_per_100km < 0.9 * 3.1934484416546205,
         "{}",
         r.after.fuel_l_per_100km
     );
-    // At that edge the rules must end high in the charge band so that the last braking stays
-    // within −3 C; DP may send that braking to the friction brakes: measured gap 9.79 %.
+    // At that edge the rules meet −3 C at the last braking by charging while braking from high
+    // speed (`brake_charge_fraction`), as DP does: measured gap 4.75 % (9.79 % without that rule).
     let dp = r.dp_reference.unwrap();
     let gap = dp.gap_pct;
-    assert!(gap <= 9.8, "gap {gap:.2} % (measured 9.79 %)");
-    // The rules end high in the charge band (+0.26 %), the DP low (−0.15 %): at equal stored energy
-    // (charge-corrected fuel) the gap is 6.04 %.
+    assert!(gap <= 5.0, "gap {gap:.2} % (measured 4.75 %)");
+    // The rules end lower in the charge band than the DP (−0.21 % against −0.15 %): at equal
+    // stored energy (charge-corrected fuel) the gap is 5.52 %.
     assert!(dp.dp_hard_c_rate_limit);
     assert!(
-        dp.gap_pct_corrected < gap && dp.gap_pct_corrected <= 6.1,
-        "charge-corrected gap {:.2} % (measured 6.04 %)",
+        dp.gap_pct_corrected > gap && dp.gap_pct_corrected <= 5.6,
+        "charge-corrected gap {:.2} % (measured 5.52 %)",
         dp.gap_pct_corrected
     );
     let c_rate = r.margins_after.iter().find(|m| m.id == "c_rate").unwrap();
@@ -123,14 +125,15 @@ fn one_step_off_the_c_rate_edge_the_tuned_rules_are_within_five_percent_of_dp() 
         .unwrap();
     assert!(r.all_ok);
     let gap = r.dp_reference.unwrap().gap_pct;
-    assert!(gap <= 5.0, "gap {gap:.2} % (measured 2.6 %)");
+    assert!(gap <= 5.0, "gap {gap:.2} % (measured 2.83 %)");
 }
 
 #[test]
 fn a_wider_tau_bound_reaches_below_one_second_and_saves_fuel_at_the_optimum() {
     // The default study's tuned τ sits on the 1 s bound of `[bounds] tau_s`; `[control] tau_s`
-    // widens it for the vector search alone. Measured at the optimum's design (30 / 7.268 / 50):
-    // 2.9755 L/100 km with τ = 1.03 s, 2.9138 with τ = 0.217 s.
+    // widens it for the vector search alone. Measured at 30 / 7.268 / 50 (the optimum of session 4,
+    // the same 144 cells as today's 7.243): 2.8200 L/100 km with τ = 1.03 s, 2.8078 with τ = 0.40 s
+    // (session 4, before the braking charge: 2.9755 and 2.9138).
     let edge = Design {
         ice_kw: 30.0,
         batt_kwh: 7.268111989491755,
@@ -149,8 +152,8 @@ fn a_wider_tau_bound_reaches_below_one_second_and_saves_fuel_at_the_optimum() {
         tau(&wide)
     );
     assert!(
-        wide.fuel_l_per_100km < 0.985 * narrow.fuel_l_per_100km,
-        "{} vs {} (measured −2.1 %)",
+        wide.fuel_l_per_100km < 0.998 * narrow.fuel_l_per_100km,
+        "{} vs {} (measured −0.44 %)",
         wide.fuel_l_per_100km,
         narrow.fuel_l_per_100km
     );

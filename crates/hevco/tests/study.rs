@@ -129,3 +129,23 @@ fn impossible_study_finishes_without_a_feasible_design() {
     assert!(!r.after.all_ok);
     assert!(r.history.iter().all(|e| e.objective.is_finite()));
 }
+
+#[test]
+fn an_outer_evaluation_scores_its_point_as_the_outcome_does_with_or_without_performance() {
+    // The outer loop skips the performance figures when they are not required: its numbers must be
+    // the outcome's all the same, and with requirements on they must enter as before.
+    for required in [false, true] {
+        let mut config = Config::default();
+        config.performance.enabled = required;
+        let s = study(config);
+        for x in [[30.0, 7.3, 50.0], [84.0, 9.0, 97.0], [60.0, 3.0, 20.0]] {
+            let e = s.evaluate(0, &x);
+            let o = s.outcome(&e.design).unwrap();
+            assert_eq!(e.fuel_l_per_100km, o.fuel_l_per_100km, "{x:?}");
+            assert_eq!(e.fuel_l_per_100km_corrected, o.fuel_l_per_100km_corrected);
+            assert_eq!(e.cost_eur, o.cost_eur);
+            assert_eq!(e.objective, o.objective, "{x:?} required {required}");
+            assert_eq!(e.feasible, o.all_ok, "{x:?} required {required}");
+        }
+    }
+}

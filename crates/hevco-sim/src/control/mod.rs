@@ -108,32 +108,6 @@ pub enum StrategyConfig {
     },
 }
 
-/// The strategy of a [`StrategyConfig`] as a field, for readers of `config.strategy` from before it was
-/// an enum (through `Deref`); new code calls [`StrategyConfig::strategy`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct StrategyName {
-    /// Which controller.
-    pub strategy: Strategy,
-}
-
-impl std::ops::Deref for StrategyConfig {
-    type Target = StrategyName;
-
-    fn deref(&self) -> &StrategyName {
-        match self.strategy() {
-            Strategy::Rule => &StrategyName {
-                strategy: Strategy::Rule,
-            },
-            Strategy::Ecms => &StrategyName {
-                strategy: Strategy::Ecms,
-            },
-            Strategy::Dp => &StrategyName {
-                strategy: Strategy::Dp,
-            },
-        }
-    }
-}
-
 /// The keys a controller table may hold, every controller's settings table optional: what
 /// [`StrategyConfig`] is read through (so that every key keeps its line in TOML errors) before the
 /// tables are checked against the strategy.
