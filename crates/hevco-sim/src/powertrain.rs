@@ -1,7 +1,9 @@
 //! The powertrain kernel: the fixed parameters of a run gathered once ([`Powertrain`]), the engine's
 //! availability per gear at a wheel speed ([`EngineAvailability`]), and the operating points of the
 //! engine ([`EnginePoint`], gear rule of [`crate::transmission`]) and of the motor's electrical chain
-//! ([`MotorPoint`]) for a wheel-side power. Every controller and the time loop see the components only
+//! ([`MotorPoint`]) for a wheel-side power, and the named power flows of one step ([`StepFlows`]: the
+//! engine's, the motor chain's, the bus and the pack's) from which the time loop keeps its energy books
+//! ([`crate::results::EnergyBooks::add`]). Every controller and the time loop see the components only
 //! through this module, so that the rules, the ECMS and the DP evaluate exactly the same models.
 //!
 //! Stage conversions follow the β convention of NOTES: motoring input = output / η, generating
@@ -164,6 +166,108 @@ pub(crate) struct MotorPoint {
     pub(crate) pwr_elec_w: f64,
     /// Inverter DC power, W.
     pub(crate) pwr_inv_dc_w: f64,
+}
+
+impl EnginePoint {
+    /// The engine off: no gear, every speed, torque and rate zero.
+    pub(crate) const OFF: EnginePoint = EnginePoint {
+        gear_idx: 0,
+        w_ice: 0.0,
+        trq_ice: 0.0,
+        pwr_gb_in_w: 0.0,
+        fuel_rate: 0.0,
+    };
+
+    /// The engine's power flows at this point for an engine wheel power `pwr_ice_w` (> 0) and the fuel's
+    /// lower heating value, J/g.
+    #[inline(always)]
+    pub(crate) fn flows(&self, pwr_ice_w: f64, fuel_lhv_j_per_g: f64) -> EngineFlows {
+        EngineFlows {
+            fuel_rate_g_s: self.fuel_rate,
+            fuel_lhv_j_per_g,
+            pwr_shaft_w: self.trq_ice * self.w_ice,
+            pwr_gb_in_w: self.pwr_gb_in_w,
+            pwr_wheel_w: pwr_ice_w,
+        }
+    }
+}
+
+impl MotorPoint {
+    /// The motor carrying no power: every power and torque zero.
+    pub(crate) const OFF: MotorPoint = MotorPoint {
+        pwr_shaft_w: 0.0,
+        trq_em: 0.0,
+        pwr_elec_w: 0.0,
+        pwr_inv_dc_w: 0.0,
+    };
+
+    /// The motor chain's power flows at this point for a motor wheel power `pwr_em_w` (≠ 0).
+    #[inline(always)]
+    pub(crate) fn flows(&self, pwr_em_w: f64) -> MotorFlows {
+        MotorFlows {
+            pwr_wheel_w: pwr_em_w,
+            pwr_shaft_w: self.pwr_shaft_w,
+            pwr_elec_w: self.pwr_elec_w,
+            pwr_inv_dc_w: self.pwr_inv_dc_w,
+        }
+    }
+}
+
+/// The engine's powers over a step in which it runs, W (fuel → shaft → clutch → gearbox → wheel).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct EngineFlows {
+    /// Fuel rate, g/s. The fuel power is `fuel_rate_g_s · fuel_lhv_j_per_g`, kept as its two factors:
+    /// the books take the step's fuel energy as `fuel_rate · dt · LHV` (fuel mass, then its energy).
+    pub(crate) fuel_rate_g_s: f64,
+    /// Lower heating value of the fuel, J/g.
+    pub(crate) fuel_lhv_j_per_g: f64,
+    /// Engine shaft (brake) power `T·ω`, W.
+    pub(crate) pwr_shaft_w: f64,
+    /// Power into the gearbox (after the clutch), W.
+    pub(crate) pwr_gb_in_w: f64,
+    /// Engine power at the wheel, W.
+    pub(crate) pwr_wheel_w: f64,
+}
+
+/// The motor chain's powers over a step in which the motor carries power, W (wheel ← reduction ←
+/// shaft ← motor ← inverter DC; negative when regenerating).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct MotorFlows {
+    /// Motor power at the wheel, W.
+    pub(crate) pwr_wheel_w: f64,
+    /// Motor shaft power, W.
+    pub(crate) pwr_shaft_w: f64,
+    /// Motor terminal (AC) power, W.
+    pub(crate) pwr_elec_w: f64,
+    /// Inverter DC power, W.
+    pub(crate) pwr_inv_dc_w: f64,
+}
+
+/// The named power flows of one step, W: what the engine path, the motor path and the cell step
+/// produced, from which [`crate::results::EnergyBooks::add`] keeps every energy book. A path that
+/// did not run is `None` (its books are not touched that step).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct StepFlows {
+    /// Wheel power demanded by the cycle (negative = braking), W.
+    pub(crate) pwr_demand_w: f64,
+    /// The engine path, when the engine delivers power (`pwr_ice_w > 0`).
+    pub(crate) engine: Option<EngineFlows>,
+    /// The motor path, when the motor carries power (`pwr_em_w ≠ 0`).
+    pub(crate) motor: Option<MotorFlows>,
+    /// Friction brake power, W (positive).
+    pub(crate) pwr_friction_w: f64,
+    /// DC bus power: inverter DC plus auxiliaries, W.
+    pub(crate) pwr_bus_w: f64,
+    /// Auxiliary load, W.
+    pub(crate) pwr_aux_w: f64,
+    /// Pack terminal power (the bus through the DC-DC), W.
+    pub(crate) pwr_batt_w: f64,
+    /// Pack chemical power `n·V_oc·I`, W (negative = charging).
+    pub(crate) pwr_chem_w: f64,
+    /// Pack internal loss, W.
+    pub(crate) pwr_loss_batt_w: f64,
+    /// Wheel power not delivered: the controller's unmet power plus what the pack could not give, W.
+    pub(crate) pwr_unmet_w: f64,
 }
 
 impl<'a> Powertrain<'a> {

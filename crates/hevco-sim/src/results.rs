@@ -1,7 +1,8 @@
 //! What a run yields: the summary (fuel, SoC, C-rate), the energy books, the constraints of eq. 21–23
 //! as data, and the optional per-step trace.
 //!
-//! **Energy books** (J while summed, kWh in the summary), which balance per run:
+//! **Energy books** (J while summed, kWh in the summary), each step's named power flows
+//! ([`crate::powertrain::StepFlows`]) × Δt summed by [`EnergyBooks::add`], which balance per run:
 //! `fuel + battery_out − battery_in = traction_wheel − unmet + braking_wheel + friction_brake +
 //! Σ losses + aux`, with losses of the engine (fuel energy − brake work), clutch slip, gearbox,
 //! motor reduction, motor, inverter, DC-DC and battery. The residual of this equation is reported; it is
@@ -25,6 +26,10 @@
 use serde::{Deserialize, Serialize};
 
 use crate::ems::Mode;
+use crate::powertrain::StepFlows;
+
+/// Joules in a kilowatt-hour.
+pub(crate) const J_PER_KWH: f64 = 3.6e6;
 
 /// Tolerances of the constraints (eq. 21–23).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -88,6 +93,92 @@ pub struct EnergyBooks {
     pub aux: f64,
     /// Sources − sinks of the balance equation (should be ≈ 0).
     pub balance_residual: f64,
+}
+
+impl EnergyBooks {
+    /// Adds one step's energies, `flows × dt_s`, J: the one place the time loop keeps its books.
+    /// The engine's books move only when the engine ran and the motor chain's only when the motor
+    /// carried power (a step without them leaves them untouched, not `+= 0`); the step's fuel energy is
+    /// `fuel_rate · dt · LHV`. Every expression is the one the golden summaries were recorded with.
+    #[inline(always)]
+    pub(crate) fn add(&mut self, flows: &StepFlows, dt_s: f64) {
+        if let Some(e) = &flows.engine {
+            let nrg_fuel_j = e.fuel_rate_g_s * dt_s * e.fuel_lhv_j_per_g;
+            self.fuel += nrg_fuel_j;
+            self.loss_engine += nrg_fuel_j - e.pwr_shaft_w * dt_s;
+            self.loss_clutch += (e.pwr_shaft_w - e.pwr_gb_in_w) * dt_s;
+            self.loss_gearbox += (e.pwr_gb_in_w - e.pwr_wheel_w) * dt_s;
+        }
+        if let Some(m) = &flows.motor {
+            self.loss_reduction += (m.pwr_shaft_w - m.pwr_wheel_w) * dt_s;
+            self.loss_motor += (m.pwr_elec_w - m.pwr_shaft_w) * dt_s;
+            self.loss_inverter += (m.pwr_inv_dc_w - m.pwr_elec_w) * dt_s;
+        }
+        self.loss_dcdc += (flows.pwr_batt_w - flows.pwr_bus_w) * dt_s;
+        self.aux += flows.pwr_aux_w * dt_s;
+        if flows.pwr_chem_w >= 0.0 {
+            self.battery_out += flows.pwr_chem_w * dt_s;
+        } else {
+            self.battery_in -= flows.pwr_chem_w * dt_s;
+        }
+        self.loss_battery += flows.pwr_loss_batt_w * dt_s;
+        if flows.pwr_demand_w > 0.0 {
+            self.traction_wheel += flows.pwr_demand_w * dt_s;
+        } else {
+            self.braking_wheel += flows.pwr_demand_w * dt_s;
+        }
+        self.friction_brake += flows.pwr_friction_w * dt_s;
+        self.unmet += flows.pwr_unmet_w * dt_s;
+    }
+
+    /// Sources − sinks of the balance (module docs): `fuel + battery_out − battery_in − (traction_wheel
+    /// − unmet + braking_wheel + friction_brake + Σ losses + aux)`, in the books' unit.
+    pub fn sources_minus_sinks(&self) -> f64 {
+        let sources = self.fuel + self.battery_out - self.battery_in;
+        let sinks = self.traction_wheel - self.unmet
+            + self.braking_wheel
+            + self.friction_brake
+            + self.loss_engine
+            + self.loss_clutch
+            + self.loss_gearbox
+            + self.loss_reduction
+            + self.loss_motor
+            + self.loss_inverter
+            + self.loss_dcdc
+            + self.loss_battery
+            + self.aux;
+        sources - sinks
+    }
+
+    /// The books summed in J, closed: [`EnergyBooks::balance_residual`] set to
+    /// [`EnergyBooks::sources_minus_sinks`], then every entry in kWh.
+    pub(crate) fn closed_kwh(mut self) -> EnergyBooks {
+        self.balance_residual = self.sources_minus_sinks();
+        self.scaled(1.0 / J_PER_KWH)
+    }
+
+    /// Every entry times `k`.
+    fn scaled(self, k: f64) -> EnergyBooks {
+        EnergyBooks {
+            traction_wheel: self.traction_wheel * k,
+            braking_wheel: self.braking_wheel * k,
+            fuel: self.fuel * k,
+            battery_out: self.battery_out * k,
+            battery_in: self.battery_in * k,
+            friction_brake: self.friction_brake * k,
+            unmet: self.unmet * k,
+            loss_engine: self.loss_engine * k,
+            loss_clutch: self.loss_clutch * k,
+            loss_gearbox: self.loss_gearbox * k,
+            loss_reduction: self.loss_reduction * k,
+            loss_motor: self.loss_motor * k,
+            loss_inverter: self.loss_inverter * k,
+            loss_dcdc: self.loss_dcdc * k,
+            loss_battery: self.loss_battery * k,
+            aux: self.aux * k,
+            balance_residual: self.balance_residual * k,
+        }
+    }
 }
 
 /// One constraint's outcome.
@@ -391,4 +482,136 @@ pub struct SimOptions {
     pub record_trace: bool,
     /// Constraint tolerances.
     pub limits: ConstraintLimits,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::powertrain::{EngineFlows, MotorFlows};
+
+    /// One step's flows that balance: engine and motor both drive the wheels (demand = their wheel
+    /// powers − friction + unmet), every stage loses something, the pack discharges.
+    fn balanced_flows() -> StepFlows {
+        let engine = EngineFlows {
+            fuel_rate_g_s: 2.0,
+            fuel_lhv_j_per_g: 42_600.0,
+            pwr_shaft_w: 30_000.0,
+            pwr_gb_in_w: 29_000.0,
+            pwr_wheel_w: 27_000.0,
+        };
+        let motor = MotorFlows {
+            pwr_wheel_w: 9_000.0,
+            pwr_shaft_w: 9_500.0,
+            pwr_elec_w: 10_500.0,
+            pwr_inv_dc_w: 11_000.0,
+        };
+        let (pwr_aux_w, pwr_batt_w, pwr_loss_batt_w) = (300.0, 11_900.0, 400.0);
+        StepFlows {
+            pwr_demand_w: 27_000.0 + 9_000.0 - 500.0 + 250.0,
+            engine: Some(engine),
+            motor: Some(motor),
+            pwr_friction_w: 500.0,
+            pwr_bus_w: motor.pwr_inv_dc_w + pwr_aux_w,
+            pwr_aux_w,
+            pwr_batt_w,
+            pwr_chem_w: pwr_batt_w + pwr_loss_batt_w,
+            pwr_loss_batt_w,
+            pwr_unmet_w: 250.0,
+        }
+    }
+
+    #[test]
+    fn add_books_every_flow_of_a_step_times_dt() {
+        let flows = balanced_flows();
+        let (e, m) = (flows.engine.unwrap(), flows.motor.unwrap());
+        let dt = 0.5;
+        let mut books = EnergyBooks::default();
+        books.add(&flows, dt);
+        assert_eq!(books.fuel, 2.0 * 0.5 * 42_600.0);
+        assert_eq!(books.loss_engine, books.fuel - e.pwr_shaft_w * dt);
+        assert_eq!(books.loss_clutch, 1_000.0 * dt);
+        assert_eq!(books.loss_gearbox, 2_000.0 * dt);
+        assert_eq!(books.loss_reduction, (m.pwr_shaft_w - m.pwr_wheel_w) * dt);
+        assert_eq!(books.loss_motor, 1_000.0 * dt);
+        assert_eq!(books.loss_inverter, 500.0 * dt);
+        assert_eq!(books.loss_dcdc, (11_900.0 - 11_300.0) * dt);
+        assert_eq!(books.aux, 300.0 * dt);
+        assert_eq!((books.battery_out, books.battery_in), (12_300.0 * dt, 0.0));
+        assert_eq!(books.loss_battery, 400.0 * dt);
+        assert_eq!(
+            (books.traction_wheel, books.braking_wheel),
+            (flows.pwr_demand_w * dt, 0.0)
+        );
+        assert_eq!(books.friction_brake, 500.0 * dt);
+        assert_eq!(books.unmet, 250.0 * dt);
+        // Flows that balance give books that balance.
+        assert!(books.sources_minus_sinks().abs() < 1e-9 * books.fuel, "{books:?}");
+
+        // The other side of each sign split: a charging pack, a braking wheel.
+        let charging_braking = StepFlows {
+            pwr_demand_w: -4_000.0,
+            pwr_chem_w: -3_000.0,
+            ..flows
+        };
+        let mut books = EnergyBooks::default();
+        books.add(&charging_braking, 2.0);
+        assert_eq!((books.battery_out, books.battery_in), (0.0, 6_000.0));
+        assert_eq!((books.traction_wheel, books.braking_wheel), (0.0, -8_000.0));
+    }
+
+    #[test]
+    fn a_path_that_did_not_run_leaves_its_books_untouched() {
+        // −0.0 in every engine and motor book: adding even a zero would turn it into +0.0.
+        let mut books = EnergyBooks {
+            fuel: -0.0,
+            loss_engine: -0.0,
+            loss_clutch: -0.0,
+            loss_gearbox: -0.0,
+            loss_reduction: -0.0,
+            loss_motor: -0.0,
+            loss_inverter: -0.0,
+            ..Default::default()
+        };
+        let idle = StepFlows {
+            engine: None,
+            motor: None,
+            ..balanced_flows()
+        };
+        books.add(&idle, 1.0);
+        for (name, value) in [
+            ("fuel", books.fuel),
+            ("loss_engine", books.loss_engine),
+            ("loss_clutch", books.loss_clutch),
+            ("loss_gearbox", books.loss_gearbox),
+            ("loss_reduction", books.loss_reduction),
+            ("loss_motor", books.loss_motor),
+            ("loss_inverter", books.loss_inverter),
+        ] {
+            assert_eq!(value.to_bits(), (-0.0f64).to_bits(), "{name} = {value}");
+        }
+        // The paths that always run did book.
+        assert_eq!(books.aux, 300.0);
+        assert_eq!(books.loss_battery, 400.0);
+    }
+
+    #[test]
+    fn closed_books_carry_the_residual_and_are_in_kwh() {
+        let books_j = EnergyBooks {
+            fuel: 7.2e6,
+            loss_engine: 5.4e6,
+            traction_wheel: 1.8e6,
+            aux: 3.6e5,
+            ..Default::default()
+        };
+        // Sources 7.2 MJ, sinks 7.56 MJ: the residual is −0.36 MJ = −0.1 kWh.
+        assert_eq!(books_j.sources_minus_sinks(), 7.2e6 - (1.8e6 + 5.4e6 + 3.6e5));
+        let kwh = books_j.closed_kwh();
+        assert_eq!(kwh.fuel, 7.2e6 * (1.0 / J_PER_KWH));
+        assert!((kwh.traction_wheel - 0.5).abs() < 1e-15, "{}", kwh.traction_wheel);
+        assert!(
+            (kwh.balance_residual + 0.1).abs() < 1e-12,
+            "{}",
+            kwh.balance_residual
+        );
+    }
 }

@@ -1,21 +1,24 @@
 //! The backward-facing time loop, generic over the [`Controller`] of a run (one monomorphised loop per
-//! controller, no dynamic dispatch per step): each step it asks the controller for a [`Split`], runs the
-//! engine and motor paths of [`crate::powertrain`] and the cell step of [`crate::battery`], fills the
-//! energy books, tracks SoC and C-rate, and at the end grades the constraints of eq. 21–23
-//! ([`crate::results`]). The loop allocates nothing per step; a [`Trace`] is filled only when asked
-//! for, into vectors reserved before the loop.
+//! controller, no dynamic dispatch per step). Each step reads as: the [`StepContext`] → the controller's
+//! [`Split`] → the motor path of [`crate::powertrain`] and the cell step of [`crate::battery`] → the
+//! engine path (after the cell step, which does not need it) → the step's named power flows
+//! ([`StepFlows`]) → the loop's state (`LoopState`: cell state, SoC and C-rate extremes, fuel, unmet
+//! steps, engine starts; and the time per mode) → the energy books ([`EnergyBooks::add`], the only
+//! place they are summed) → the trace. At the end the books are closed ([`EnergyBooks::closed_kwh`])
+//! and the constraints of eq. 21–23 graded ([`crate::results`]). The loop allocates nothing per step;
+//! a [`Trace`] is filled only when asked for, into vectors reserved before the loop.
 
+use crate::battery::{Cell, CellLimits, CellState, ExpCache};
 use crate::ems::{EmsParams, Mode};
 use crate::error::SimError;
-use crate::powertrain::Powertrain;
+use crate::powertrain::{EnginePoint, MotorPoint, Powertrain, StepFlows};
 use crate::results::{
-    ConstraintCheck, Constraints, EnergyBooks, PowerDemandCheck, SimOptions, SimResult, SimSummary, Trace,
+    charge_corrected_fuel_g, mean_engine_efficiency, ConstraintCheck, ConstraintLimits, Constraints,
+    EnergyBooks, PowerDemandCheck, SimOptions, SimResult, SimSummary, Trace, TraceStart,
 };
 use crate::step::{Controller, Split, StepContext};
 use crate::table::{fmax, fmin};
 use crate::vehicle::{Vehicle, WheelDemand};
-
-pub(crate) const J_PER_KWH: f64 = 3.6e6;
 
 /// The time loop under a controller `policy`; `ems` gives SoC₀ and the SoC window of the constraints.
 pub(crate) fn run_loop<P: Controller>(
@@ -33,6 +36,97 @@ pub(crate) fn run_loop<P: Controller>(
     }
 }
 
+/// What the loop carries from one step to the next besides the energy books: the cell's state, the
+/// run's extremes and sums, the engine's on/off state, and the cell step's caches.
+struct LoopState {
+    /// The state of every cell of the pack.
+    cell: CellState,
+    /// Lowest and highest SoC so far (from SoC₀).
+    soc_lo: f64,
+    soc_hi: f64,
+    /// Lowest (most charging) and highest C-rate so far, 1/h (from 0).
+    c_lo: f64,
+    c_hi: f64,
+    /// Fuel burnt so far, g.
+    fuel_g: f64,
+    /// Steps whose unmet power exceeded the tolerance.
+    unmet_steps: usize,
+    /// Engine on at the end of the last step, and the starts so far.
+    engine_on: bool,
+    engine_starts: usize,
+    /// The RC branch's `exp(−dt/τ_p)`, kept while its argument repeats.
+    rc_decay: ExpCache,
+    /// The SoC axis cell of the last step, where the next lookup starts.
+    soc_cell: usize,
+}
+
+impl LoopState {
+    /// The state before the first step, at `soc_initial`.
+    fn new(soc_initial: f64) -> Self {
+        Self {
+            cell: CellState {
+                soc: soc_initial,
+                v_cp_v: 0.0,
+            },
+            soc_lo: soc_initial,
+            soc_hi: soc_initial,
+            c_lo: 0.0,
+            c_hi: 0.0,
+            fuel_g: 0.0,
+            unmet_steps: 0,
+            engine_on: false,
+            engine_starts: 0,
+            rc_decay: ExpCache::default(),
+            soc_cell: 0,
+        }
+    }
+
+    /// Locates the present SoC on the cell's SoC axis, starting from the last step's axis cell.
+    #[inline(always)]
+    fn locate_soc(&mut self, cell: &Cell) -> (usize, f64) {
+        let loc_soc = cell.locate_soc_from(self.cell.soc, self.soc_cell);
+        self.soc_cell = loc_soc.0;
+        loc_soc
+    }
+
+    /// The engine's state after the controller's split: `engine_on` as the controller left it, then on
+    /// (a start when it was off) whenever the engine delivers power, off in a mode other than pure
+    /// electric that does not use it (pure electric keeps it as it was).
+    #[inline(always)]
+    fn record_engine(&mut self, engine_on: bool, pwr_ice_w: f64, mode: Mode) {
+        self.engine_on = engine_on;
+        if pwr_ice_w > 0.0 {
+            if !self.engine_on {
+                self.engine_starts += 1;
+            }
+            self.engine_on = true;
+        } else if mode != Mode::PureElectric {
+            self.engine_on = false;
+        }
+    }
+
+    /// The step's sums: fuel (when the engine ran), an unmet step, the extremes.
+    #[inline(always)]
+    fn record(&mut self, flows: &StepFlows, c_rate: f64, dt_s: f64, unmet_tolerance_w: f64) {
+        if flows.pwr_unmet_w > unmet_tolerance_w {
+            self.unmet_steps += 1;
+        }
+        self.record_extremes(c_rate);
+        if let Some(e) = &flows.engine {
+            self.fuel_g += e.fuel_rate_g_s * dt_s;
+        }
+    }
+
+    /// The C-rate and SoC extremes, with the step's C-rate and the SoC at its end.
+    #[inline(always)]
+    fn record_extremes(&mut self, c_rate: f64) {
+        self.c_lo = fmin(self.c_lo, c_rate);
+        self.c_hi = fmax(self.c_hi, c_rate);
+        self.soc_lo = fmin(self.soc_lo, self.cell.soc);
+        self.soc_hi = fmax(self.soc_hi, self.cell.soc);
+    }
+}
+
 /// [`run_loop`] with the trace recorded exactly when `TRACE` (= `options.record_trace`).
 fn run_loop_traced<P: Controller, const TRACE: bool>(
     vehicle: &Vehicle,
@@ -41,58 +135,46 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
     demand: &WheelDemand,
     options: &SimOptions,
 ) -> Result<SimResult, SimError> {
-    let limits = options.limits;
     let pt = Powertrain::new(vehicle, ems.formulation);
-    let engine = pt.engine;
-    let motor = pt.motor;
-    let cell = pt.cell;
-    let n_cells = pt.n_cells;
-    let inv_n_cells = pt.inv_n_cells;
+    let (motor, cell) = (pt.motor, pt.cell);
+    let (n_cells, inv_n_cells) = (pt.n_cells, pt.inv_n_cells);
     let inv_capacity_ah = 1.0 / pt.capacity_ah;
+    let fuel_lhv_j_per_g = pt.engine.map().fuel_lhv_j_per_g();
+    let unmet_tolerance_w = options.limits.unmet_tolerance_w;
 
-    let n = demand.steps.len();
     let mut trace = TRACE.then(|| {
-        let mut t = Trace::with_capacity(n);
+        let mut t = Trace::with_capacity(demand.steps.len());
         // The cycle's first sample: the first step ends at time_s[0] after dt, and its mean speed is the
         // mean of the speeds at its two ends.
-        t.start = demand.steps.first().map(|first| crate::results::TraceStart {
+        t.start = demand.steps.first().map(|first| TraceStart {
             time_s: demand.time_s[0] - first.dt_s,
             speed_mps: (2.0 * first.speed_mean_mps - first.speed_mps).max(0.0),
             soc: ems.soc_initial,
         });
         t
     });
-    let mut st = crate::battery::CellState {
-        soc: ems.soc_initial,
-        v_cp_v: 0.0,
-    };
-    let mut books = EnergyBooks::default();
-    let (mut soc_lo, mut soc_hi) = (st.soc, st.soc);
-    let (mut c_lo, mut c_hi) = (0.0f64, 0.0f64);
-    let mut fuel_g = 0.0;
-    let mut unmet_steps = 0usize;
+    let mut state = LoopState::new(ems.soc_initial);
+    // The arrays stay outside `LoopState` so that its scalars live in registers: an array indexed by
+    // a run-time value (the mode), or whose address the controller's context holds (the per-gear
+    // tables of the engine's availability, refilled every step), keeps its whole struct in memory.
     let mut mode_time_s = [0.0f64; 7];
-    let mut engine_on = false;
-    let mut engine_starts = 0usize;
-    let mut gear_pwr = [0.0f64; 16];
-    let mut trq_full_nm = [0.0f64; 16];
-    let mut rc_decay = crate::battery::ExpCache::default();
-    let mut soc_cell = 0usize;
+    let (mut gear_pwr, mut trq_full_nm) = ([0.0f64; 16], [0.0f64; 16]);
+    let mut books = EnergyBooks::default();
 
     for (i, step) in demand.steps.iter().enumerate() {
         let dt = step.dt_s;
-        let pwr_dem_w = step.pwr_wheel_w;
         let w_wheel = step.spd_wheel_rad_s;
         let w_em = pt.motor_speed(w_wheel);
-        let loc_soc = cell.locate_soc_from(st.soc, soc_cell);
-        soc_cell = loc_soc.0;
+        let loc_soc = state.locate_soc(cell);
         let loc_em = motor.locate_speed(w_em);
-        let em_on = pt.motor_on(w_em);
         let (v_oc, r_int) = cell.ocv_r_located(loc_soc);
+
+        // Context → controller.
+        let st = state.cell;
         let cell_lim = if P::EAGER_CELL_LIMITS {
             cell.limits_located_with_floor(&st, loc_soc, pt.i_charge_floor_a)
         } else {
-            crate::battery::CellLimits {
+            CellLimits {
                 pwr_max_w: f64::NAN,
                 pwr_min_w: f64::NAN,
             }
@@ -104,139 +186,132 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
             st,
             w_em,
             loc_em,
-            em_on,
+            em_on: pt.motor_on(w_em),
             cell_lim,
             eager_lim: P::EAGER_CELL_LIMITS,
             cell_e: v_oc - st.v_cp_v,
             cell_r: r_int,
-            engine_on,
+            engine_on: state.engine_on,
             avail: pt.availability(w_wheel, &mut gear_pwr, &mut trq_full_nm),
         };
         let Split {
             pwr_ice_w,
             pwr_em_w,
             pwr_fric_w,
-            mut pwr_unmet_w,
+            pwr_unmet_w,
             mode,
         } = policy.decide(&mut ctx);
-        engine_on = ctx.engine_on;
-        let gears_filled = ctx.avail.filled;
-        if pwr_ice_w > 0.0 {
-            if !engine_on {
-                engine_starts += 1;
-            }
-            engine_on = true;
-        } else if mode != Mode::PureElectric {
-            engine_on = false;
-        }
+        let (gears_filled, engine_on) = (ctx.avail.filled, ctx.engine_on);
+        state.record_engine(engine_on, pwr_ice_w, mode);
 
-        // Engine path.
-        let (mut gear, mut w_ice, mut trq_ice, mut fuel_rate) = (0u8, 0.0, 0.0, 0.0);
-        if pwr_ice_w > 0.0 {
-            // The gears the controller filled are not looked up again.
-            let mut avail = pt.availability(w_wheel, &mut gear_pwr, &mut trq_full_nm);
-            avail.filled = gears_filled;
-            let point = pt.engine_point(w_wheel, pwr_ice_w, &mut avail);
-            w_ice = point.w_ice;
-            trq_ice = point.trq_ice;
-            fuel_rate = point.fuel_rate;
-            gear = (point.gear_idx + 1) as u8;
-            let pwr_gb_in_w = point.pwr_gb_in_w;
-            let nrg_fuel_j = fuel_rate * dt * engine.map().fuel_lhv_j_per_g();
-            let pwr_shaft_w = trq_ice * w_ice;
-            fuel_g += fuel_rate * dt;
-            books.fuel += nrg_fuel_j;
-            books.loss_engine += nrg_fuel_j - pwr_shaft_w * dt;
-            books.loss_clutch += (pwr_shaft_w - pwr_gb_in_w) * dt;
-            books.loss_gearbox += (pwr_gb_in_w - pwr_ice_w) * dt;
-        }
-
-        // Motor path.
-        let mut trq_em = 0.0;
-        let mut pwr_inv_dc_w = 0.0;
+        // Motor path, then the bus through the DC-DC to the pack.
+        let (mut motor_point, mut motor) = (MotorPoint::OFF, None);
         if pwr_em_w != 0.0 {
-            let point = pt.motor_point(w_em, loc_em, pwr_em_w);
-            trq_em = point.trq_em;
-            pwr_inv_dc_w = point.pwr_inv_dc_w;
-            books.loss_reduction += (point.pwr_shaft_w - pwr_em_w) * dt;
-            books.loss_motor += (point.pwr_elec_w - point.pwr_shaft_w) * dt;
-            books.loss_inverter += (pwr_inv_dc_w - point.pwr_elec_w) * dt;
+            motor_point = pt.motor_point(w_em, loc_em, pwr_em_w);
+            motor = Some(motor_point.flows(pwr_em_w));
         }
-        let pwr_bus_w = pwr_inv_dc_w + pt.aux_w;
+        let pwr_inv_dc_w = motor_point.pwr_inv_dc_w;
         let pwr_batt_w = pt.pack_power_w(pwr_inv_dc_w);
-        books.loss_dcdc += (pwr_batt_w - pwr_bus_w) * dt;
-        books.aux += pt.aux_w * dt;
+        // Cell step.
         let cs = cell.step_with(
-            &mut st,
+            &mut state.cell,
             loc_soc,
             v_oc,
             r_int,
             pwr_batt_w * inv_n_cells,
             dt,
-            &mut rc_decay,
+            &mut state.rc_decay,
         );
-        let pwr_chem_w = cs.pwr_chem_w * n_cells;
-        if pwr_chem_w >= 0.0 {
-            books.battery_out += pwr_chem_w * dt;
-        } else {
-            books.battery_in -= pwr_chem_w * dt;
+        // Engine path, after the cell step which does not need it (so that its values are not held
+        // across the cell step; the gears the controller filled are not looked up again).
+        let (mut engine_point, mut engine) = (EnginePoint::OFF, None);
+        if pwr_ice_w > 0.0 {
+            let mut avail = pt.availability(w_wheel, &mut gear_pwr, &mut trq_full_nm);
+            avail.filled = gears_filled;
+            engine_point = pt.engine_point(w_wheel, pwr_ice_w, &mut avail);
+            engine = Some(engine_point.flows(pwr_ice_w, fuel_lhv_j_per_g));
         }
-        books.loss_battery += cs.pwr_loss_w * n_cells * dt;
-        // A request beyond the cell's physical maximum is delivered short: book it as unmet traction.
-        pwr_unmet_w += cs.pwr_short_w * n_cells;
-
-        if pwr_dem_w > 0.0 {
-            books.traction_wheel += pwr_dem_w * dt;
-        } else {
-            books.braking_wheel += pwr_dem_w * dt;
-        }
-        books.friction_brake += pwr_fric_w * dt;
-        books.unmet += pwr_unmet_w * dt;
-        if pwr_unmet_w > limits.unmet_tolerance_w {
-            unmet_steps += 1;
-        }
+        let flows = StepFlows {
+            pwr_demand_w: step.pwr_wheel_w,
+            engine,
+            motor,
+            pwr_friction_w: pwr_fric_w,
+            pwr_bus_w: pwr_inv_dc_w + pt.aux_w,
+            pwr_aux_w: pt.aux_w,
+            pwr_batt_w,
+            pwr_chem_w: cs.pwr_chem_w * n_cells,
+            pwr_loss_batt_w: cs.pwr_loss_w * n_cells,
+            // A request beyond the cell's physical maximum is delivered short: book it as unmet traction.
+            pwr_unmet_w: pwr_unmet_w + cs.pwr_short_w * n_cells,
+        };
+        // The loop's state, then the books (measured: fewer instructions per step than the other order).
         let c_rate = cs.current_a * inv_capacity_ah;
-        c_lo = fmin(c_lo, c_rate);
-        c_hi = fmax(c_hi, c_rate);
-        soc_lo = fmin(soc_lo, st.soc);
-        soc_hi = fmax(soc_hi, st.soc);
+        state.record(&flows, c_rate, dt, unmet_tolerance_w);
         mode_time_s[mode as usize] += dt;
+        books.add(&flows, dt);
 
         if let Some(tr) = trace.as_mut().filter(|_| TRACE) {
             tr.time_s.push(demand.time_s[i]);
             tr.speed_mps.push(step.speed_mps);
-            tr.pwr_demand_w.push(pwr_dem_w);
+            tr.pwr_demand_w.push(flows.pwr_demand_w);
             tr.pwr_ice_w.push(pwr_ice_w);
             tr.pwr_em_w.push(pwr_em_w);
-            tr.pwr_friction_w.push(pwr_fric_w);
-            tr.pwr_batt_w.push(pwr_batt_w);
-            tr.soc.push(st.soc);
+            tr.pwr_friction_w.push(flows.pwr_friction_w);
+            tr.pwr_batt_w.push(flows.pwr_batt_w);
+            tr.soc.push(state.cell.soc);
             tr.c_rate.push(c_rate);
             tr.mode.push(mode as u8);
-            tr.gear.push(gear);
-            tr.spd_ice_rad_s.push(w_ice);
-            tr.trq_ice_nm.push(trq_ice);
-            tr.trq_em_nm.push(trq_em);
-            tr.fuel_rate_g_s.push(fuel_rate);
+            tr.gear.push(if flows.engine.is_some() {
+                (engine_point.gear_idx + 1) as u8
+            } else {
+                0
+            });
+            tr.spd_ice_rad_s.push(engine_point.w_ice);
+            tr.trq_ice_nm.push(engine_point.trq_ice);
+            tr.trq_em_nm.push(motor_point.trq_em);
+            tr.fuel_rate_g_s.push(engine_point.fuel_rate);
         }
     }
+    Ok(SimResult {
+        summary: summary(
+            &pt,
+            &state,
+            books.closed_kwh(),
+            mode_time_s,
+            ems,
+            demand,
+            &options.limits,
+        ),
+        trace,
+    })
+}
 
-    let sources = books.fuel + books.battery_out - books.battery_in;
-    let sinks = books.traction_wheel - books.unmet
-        + books.braking_wheel
-        + books.friction_brake
-        + books.loss_engine
-        + books.loss_clutch
-        + books.loss_gearbox
-        + books.loss_reduction
-        + books.loss_motor
-        + books.loss_inverter
-        + books.loss_dcdc
-        + books.loss_battery
-        + books.aux;
-    books.balance_residual = sources - sinks;
-    let books = scale_books(books, 1.0 / J_PER_KWH);
-
+/// The run's summary from the loop's final state, the closed books (kWh) and the time in each mode:
+/// the constraints of
+/// eq. 21–23, fuel and its charge correction. Inlined: were the loop's state passed by address to a
+/// function of its own, it would be kept in memory throughout the loop.
+#[inline(always)]
+fn summary(
+    pt: &Powertrain<'_>,
+    state: &LoopState,
+    books: EnergyBooks,
+    mode_time_s: [f64; 7],
+    ems: &EmsParams,
+    demand: &WheelDemand,
+    limits: &ConstraintLimits,
+) -> SimSummary {
+    let engine = pt.engine;
+    let LoopState {
+        cell: st,
+        soc_lo,
+        soc_hi,
+        c_lo,
+        c_hi,
+        fuel_g,
+        unmet_steps,
+        engine_starts,
+        ..
+    } = *state;
     let soc_delta = (st.soc - ems.soc_initial).abs();
     let excursion = (ems.soc_min - soc_lo).max(soc_hi - ems.soc_max).max(0.0);
     let constraints = Constraints {
@@ -261,17 +336,13 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
     let fuel_l = fuel_g / engine.map().fuel_density_g_per_l();
     let distance_km = demand.distance_m / 1000.0;
     // After every pre-existing figure, from the final books (see `results`): ΔE_batt at η_ice, mean.
-    let eta_reference = if crate::results::mean_engine_efficiency(&books).is_some() {
+    let eta_reference = if mean_engine_efficiency(&books).is_some() {
         0.0
     } else {
         engine.map().peak_efficiency()
     };
-    let fuel_g_corrected = crate::results::charge_corrected_fuel_g(
-        fuel_g,
-        &books,
-        engine.map().fuel_lhv_j_per_g(),
-        eta_reference,
-    );
+    let fuel_g_corrected =
+        charge_corrected_fuel_g(fuel_g, &books, engine.map().fuel_lhv_j_per_g(), eta_reference);
     let per_100km = |grams: f64| {
         if distance_km > 0.0 {
             grams / engine.map().fuel_density_g_per_l() / distance_km * 100.0
@@ -279,34 +350,31 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
             0.0
         }
     };
-    Ok(SimResult {
-        summary: SimSummary {
-            cycle_name: demand.cycle_name.clone(),
-            duration_s: demand.duration_s,
-            distance_km,
-            n_steps: n,
-            fuel_g,
-            fuel_l,
-            fuel_l_per_100km: if distance_km > 0.0 {
-                fuel_l / distance_km * 100.0
-            } else {
-                0.0
-            },
-            soc_initial: ems.soc_initial,
-            soc_final: st.soc,
-            soc_min: soc_lo,
-            soc_max: soc_hi,
-            c_rate_min: c_lo,
-            c_rate_max: c_hi,
-            energy_kwh: books,
-            constraints,
-            mode_time_s,
-            engine_starts,
-            fuel_g_corrected,
-            fuel_l_per_100km_corrected: per_100km(fuel_g_corrected),
+    SimSummary {
+        cycle_name: demand.cycle_name.clone(),
+        duration_s: demand.duration_s,
+        distance_km,
+        n_steps: demand.steps.len(),
+        fuel_g,
+        fuel_l,
+        fuel_l_per_100km: if distance_km > 0.0 {
+            fuel_l / distance_km * 100.0
+        } else {
+            0.0
         },
-        trace,
-    })
+        soc_initial: ems.soc_initial,
+        soc_final: st.soc,
+        soc_min: soc_lo,
+        soc_max: soc_hi,
+        c_rate_min: c_lo,
+        c_rate_max: c_hi,
+        energy_kwh: books,
+        constraints,
+        mode_time_s,
+        engine_starts,
+        fuel_g_corrected,
+        fuel_l_per_100km_corrected: per_100km(fuel_g_corrected),
+    }
 }
 
 fn check(value: f64, limit: f64) -> ConstraintCheck {
@@ -317,24 +385,47 @@ fn check(value: f64, limit: f64) -> ConstraintCheck {
     }
 }
 
-fn scale_books(b: EnergyBooks, k: f64) -> EnergyBooks {
-    EnergyBooks {
-        traction_wheel: b.traction_wheel * k,
-        braking_wheel: b.braking_wheel * k,
-        fuel: b.fuel * k,
-        battery_out: b.battery_out * k,
-        battery_in: b.battery_in * k,
-        friction_brake: b.friction_brake * k,
-        unmet: b.unmet * k,
-        loss_engine: b.loss_engine * k,
-        loss_clutch: b.loss_clutch * k,
-        loss_gearbox: b.loss_gearbox * k,
-        loss_reduction: b.loss_reduction * k,
-        loss_motor: b.loss_motor * k,
-        loss_inverter: b.loss_inverter * k,
-        loss_dcdc: b.loss_dcdc * k,
-        loss_battery: b.loss_battery * k,
-        aux: b.aux * k,
-        balance_residual: b.balance_residual * k,
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn engine_starts_count_off_to_on_and_pure_electric_keeps_the_engine_as_it_was() {
+        let mut state = LoopState::new(0.6);
+        // (engine on as the controller left it, engine wheel power, mode) → (on after, starts).
+        let steps = [
+            ((false, 0.0, Mode::Standstill), (false, 0)),
+            ((false, 5e3, Mode::EngineTraction), (true, 1)),
+            ((true, 5e3, Mode::EngineTraction), (true, 1)),
+            // Pure electric with the engine idling on: it stays on, and its next power is no start.
+            ((true, 0.0, Mode::PureElectric), (true, 1)),
+            ((true, 5e3, Mode::HybridTraction), (true, 1)),
+            // Any other mode without engine power switches it off; the next power is a start.
+            ((true, 0.0, Mode::RegenerativeBraking), (false, 1)),
+            ((false, 0.0, Mode::PureElectric), (false, 1)),
+            ((false, 5e3, Mode::EngineTraction), (true, 2)),
+            // A controller that switched the engine off before delivering power: a start.
+            ((false, 5e3, Mode::EngineTraction), (true, 3)),
+        ];
+        for (k, ((engine_on, pwr_ice_w, mode), want)) in steps.into_iter().enumerate() {
+            state.record_engine(engine_on, pwr_ice_w, mode);
+            assert_eq!((state.engine_on, state.engine_starts), want, "step {k}");
+        }
+    }
+
+    #[test]
+    fn extremes_start_at_soc0_and_zero_c_rate() {
+        let mut state = LoopState::new(0.6);
+        state.cell.soc = 0.62;
+        state.record_extremes(-1.5);
+        state.cell.soc = 0.58;
+        state.record_extremes(2.0);
+        assert_eq!((state.soc_lo, state.soc_hi), (0.58, 0.62));
+        assert_eq!((state.c_lo, state.c_hi), (-1.5, 2.0));
+        // A run that only discharges keeps c_lo at 0, one that only rises keeps soc_lo at SoC₀.
+        let mut state = LoopState::new(0.6);
+        state.cell.soc = 0.61;
+        state.record_extremes(0.5);
+        assert_eq!((state.soc_lo, state.c_lo), (0.6, 0.0));
     }
 }
