@@ -562,7 +562,7 @@ mod tests {
     #[test]
     fn a_path_that_did_not_run_leaves_its_books_untouched() {
         // −0.0 in every engine and motor book: adding even a zero would turn it into +0.0.
-        let mut books = EnergyBooks {
+        let paths_idle = EnergyBooks {
             fuel: -0.0,
             loss_engine: -0.0,
             loss_clutch: -0.0,
@@ -572,26 +572,25 @@ mod tests {
             loss_inverter: -0.0,
             ..Default::default()
         };
-        let idle = StepFlows {
+        let flows = StepFlows {
             engine: None,
             motor: None,
             ..balanced_flows()
         };
-        books.add(&idle, 1.0);
-        for (name, value) in [
-            ("fuel", books.fuel),
-            ("loss_engine", books.loss_engine),
-            ("loss_clutch", books.loss_clutch),
-            ("loss_gearbox", books.loss_gearbox),
-            ("loss_reduction", books.loss_reduction),
-            ("loss_motor", books.loss_motor),
-            ("loss_inverter", books.loss_inverter),
-        ] {
-            assert_eq!(value.to_bits(), (-0.0f64).to_bits(), "{name} = {value}");
-        }
-        // The paths that always run did book.
-        assert_eq!(books.aux, 300.0);
-        assert_eq!(books.loss_battery, 400.0);
+        let mut books = paths_idle;
+        books.add(&flows, 1.0);
+        // Only the books of what always runs moved (Debug shows the sign of a zero; `==` does not).
+        let want = EnergyBooks {
+            loss_dcdc: 600.0,
+            aux: 300.0,
+            battery_out: 12_300.0,
+            loss_battery: 400.0,
+            traction_wheel: flows.pwr_demand_w,
+            friction_brake: 500.0,
+            unmet: 250.0,
+            ..paths_idle
+        };
+        assert_eq!(format!("{books:?}"), format!("{want:?}"));
     }
 
     #[test]
