@@ -52,9 +52,9 @@ pub struct EmsParams {
     /// `paper` only: the charging power the engine adds while charging, as a C-rate of the pack,
     /// 1/h (default 1: the pack's energy in one hour).
     pub charge_c_rate: f64,
-    /// Minimum engine load when the engine runs in traction, as a fraction of its largest wheel
-    /// power at the present speed (load-point shifting: the surplus charges the battery); 0 = off
-    /// (the paper's rules).
+    /// Minimum engine load when the engine runs in traction, as a fraction of its rated power
+    /// (load-point shifting: the surplus charges the battery; never above what the engine delivers at
+    /// the present speed); 0 = off (the paper's rules).
     pub engine_min_load_fraction: f64,
     /// Largest engine command in traction, as a fraction of its rated power; the motor supplies the
     /// rest as long as it can (beyond, the engine takes over up to its limit); 1 = off.

@@ -198,8 +198,8 @@ pub struct ControlConfig {
     /// Bounds of τ in the vector search, s (default: `[bounds] tau_s`, 1–1000 s, the τ-alone
     /// search's). Below the 1 s step the filter of eq. 13 passes nearly all of a step's change
     /// (α = 1 − e^(−Δt/τ) = 0.63 at τ = 1 s, 0.99995 at 0.1 s). The default study's tuned τ sits on
-    /// the 1 s bound; `[0.1, 1000]` lowers the optimum's fuel by 2 % (README, "Controller co-design")
-    /// but was not made the default (it raised one `hevco tune` gap above 5 %).
+    /// the 1 s bound; `[0.1, 1000]` lowers the fuel there by 0.4 % at most (README, "Controller
+    /// co-design"; 2 % before the braking charge, when it also raised one `hevco tune` gap above 5 %).
     pub tau_s: Option<[f64; 2]>,
     /// Bounds of `engine_on_fraction` (0–0.6).
     pub engine_on_fraction: [f64; 2],

@@ -12,7 +12,7 @@
 //! file a variant of [`Strategy`] (with `ALL`, `name`, `settings_key`), a variant of
 //! [`StrategyConfig`] holding its parameters, their `Option` in `StrategyTable` and the check beside
 //! it, and its arm in each `match` of `impl StrategyConfig` (`defaults`, `strategy`, `validate`,
-//! `describe`, `run`) and in `Deref`. The compiler lists every one of them.
+//! `describe`, `run`). The compiler lists every one of them.
 
 use serde::{Deserialize, Serialize};
 

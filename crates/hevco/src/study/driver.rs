@@ -98,40 +98,52 @@ impl Study {
         };
         // The optimum's control is tuned once more, with recording (and with the larger polish
         // budget when a vector is tuned); it replaces the outer loop's control only when better.
+        // The sequential baseline does not depend on it: both run side by side (each is
+        // deterministic, so the result does not depend on the thread count).
         let polish = self.config.control.is_vector();
-        let rerun = self.optimize_control(
-            best.design.design(),
-            design_seed(
-                self.config.seed,
-                &[best.design.ice_kw, best.design.batt_kwh, best.design.em_kw],
-            ),
-            true,
-            polish,
-        )?;
-        let (n_inner_rerun, inner_convergence) = (rerun.evaluations, rerun.points);
-        let mut after = self.outcome(&best.design)?;
-        if polish {
-            let polished = self.outcome(&DesignPoint {
-                tau_s: rerun.tau_s,
-                control: rerun.control,
-                ..best.design
-            })?;
-            if polished.all_ok >= after.all_ok && polished.objective <= after.objective {
-                let better_fuel = polished.fuel_l_per_100km < after.fuel_l_per_100km;
-                if better_fuel || polished.objective < after.objective {
-                    after = polished;
+        let optimum = || -> Result<_, StudyError> {
+            let rerun = self.optimize_control(
+                best.design.design(),
+                design_seed(
+                    self.config.seed,
+                    &[best.design.ice_kw, best.design.batt_kwh, best.design.em_kw],
+                ),
+                true,
+                polish,
+            )?;
+            let mut after = self.outcome(&best.design)?;
+            if polish {
+                let polished = self.outcome(&DesignPoint {
+                    tau_s: rerun.tau_s,
+                    control: rerun.control,
+                    ..best.design
+                })?;
+                if polished.all_ok >= after.all_ok && polished.objective <= after.objective {
+                    let better_fuel = polished.fuel_l_per_100km < after.fuel_l_per_100km;
+                    if better_fuel || polished.objective < after.objective {
+                        after = polished;
+                    }
                 }
             }
-        }
-        let dp_reference = self.dp_reference(&after);
-        let sequential = if self.config.sequential_baseline
-            && self.config.controller == hevco_sim::control::StrategyConfig::Rule
-            && !self.config.control.tune.is_empty()
-        {
-            Some(self.sequential()?)
-        } else {
-            None
+            let dp_reference = self.dp_reference(&after);
+            Ok((rerun, after, dp_reference))
         };
+        let baseline = || -> Result<_, StudyError> {
+            Ok(
+                if self.config.sequential_baseline
+                    && self.config.controller == hevco_sim::control::StrategyConfig::Rule
+                    && !self.config.control.tune.is_empty()
+                {
+                    Some(self.sequential()?)
+                } else {
+                    None
+                },
+            )
+        };
+        let (optimum, sequential) = rayon::join(optimum, baseline);
+        let (rerun, after, dp_reference) = optimum?;
+        let sequential = sequential?;
+        let (n_inner_rerun, inner_convergence) = (rerun.evaluations, rerun.points);
         let (binding_constraints, binding_sims) = self.binding(&after);
         let inner: usize = history.iter().map(|e| e.inner_evaluations).sum();
         let cached = history.iter().filter(|e| e.cached).count();

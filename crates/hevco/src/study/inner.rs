@@ -57,7 +57,7 @@ const KNOB_HIGH_TARGET: f64 = 0.8;
 /// fraction above the best charge-sustaining objective so far, in charge-corrected fuel, gets no
 /// further knob runs: the knob changes ΔSoC, and the corrected fuel hardly with it (not in the
 /// polish: the optimum, the sequential baseline's design and `hevco tune` get every knob run).
-pub const KNOB_HOPELESS_MARGIN: f64 = 0.02;
+pub const KNOB_HOPELESS_MARGIN: f64 = 0.01;
 
 /// Largest number of runs per candidate spent on the knob in the study's search of each design.
 pub const KNOB_EVALUATIONS: usize = 3;

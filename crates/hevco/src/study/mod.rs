@@ -77,8 +77,8 @@ mod types;
 
 pub use error::StudyError;
 pub use inner::{
-    TunedControl, INNER_BRACKET_EVALUATIONS, INNER_SCAN_POINTS, KNOB_EVALUATIONS, KNOB_EVALUATIONS_POLISH,
-    COMPASS_EVALUATIONS_PER_PARAMETER, KNOB_HOPELESS_MARGIN,
+    TunedControl, COMPASS_EVALUATIONS_PER_PARAMETER, INNER_BRACKET_EVALUATIONS, INNER_SCAN_POINTS,
+    KNOB_EVALUATIONS, KNOB_EVALUATIONS_POLISH, KNOB_HOPELESS_MARGIN,
 };
 pub use seeds::{derive_seed, design_key, design_seed, mark_cached};
 pub use sequential::Sequential;
