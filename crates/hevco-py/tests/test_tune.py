@@ -15,7 +15,7 @@ def test_tune_equals_cli_and_is_within_five_percent_of_dp(cli):
     assert got["dp_reference"]["gap_pct"] <= 5.0
     assert set(got["control"]) == {
         "tau_s", "engine_on_fraction", "engine_min_load_fraction", "engine_max_load_fraction",
-        "charge_trigger_soc", "charge_c_rate",
+        "charge_trigger_soc", "charge_c_rate", "engine_off_ratio", "brake_charge_fraction",
     }
 
 
