@@ -97,10 +97,50 @@ pub fn map_path(flag: Option<&Path>, key: Option<&str>, config_path: Option<&Pat
         .or_else(|| key.map(|k| hevco::config::MapsConfig::resolve(k, config_path.and_then(Path::parent))))
 }
 
+/// Makes the cycle files of `config`'s `[[cycles]]` absolute paths (relative ones resolved against the
+/// folder of the configuration file `config_path`), as [`anchor_map_paths`] does for maps, and returns
+/// the names the results give these cycles, one per entry: each path as [`cycle_specs`] gives it
+/// before (a built-in name as written), the name of a run that reads the configuration file. With
+/// them [`cycles_named`] reads the same cycles under the same names from any folder.
+pub fn anchor_cycle_paths(config: &mut Config, config_path: Option<&Path>) -> Vec<String> {
+    let names: Vec<String> = config
+        .cycle_specs(config_path.and_then(Path::parent))
+        .into_iter()
+        .map(|(spec, _)| spec)
+        .collect();
+    for (entry, name) in config.cycles.iter_mut().zip(&names) {
+        if !cycles::is_builtin(&entry.path) {
+            entry.path = std::path::absolute(name)
+                .unwrap_or_else(|_| PathBuf::from(name))
+                .display()
+                .to_string();
+        }
+    }
+    names
+}
+
+/// The cycles of `specs` (as [`cycle_specs`] gives them), a file read from its spec but named by
+/// `names` (one per spec: those [`anchor_cycle_paths`] returned); built-in cycles keep their own
+/// name, and without one name per spec every cycle is named by its spec.
+pub fn cycles_named(specs: &[(String, f64)], names: &[String]) -> Result<Vec<(DriveCycle, f64)>> {
+    let named = names.len() == specs.len();
+    specs
+        .iter()
+        .enumerate()
+        .map(|(i, (spec, weight))| {
+            let mut cycle = cycle(spec)?;
+            if named && !cycles::is_builtin(spec) {
+                cycle.name.clone_from(&names[i]);
+            }
+            Ok((cycle, *weight))
+        })
+        .collect()
+}
+
 /// Makes the map files of `config`'s `[maps]` absolute paths, relative ones resolved against the
 /// folder of the configuration file `config_path`, so that the configuration finds the same maps
-/// wherever it is used next (a checkpoint's, resumed from another folder). `[[cycles]]` files are
-/// left as written: their path is also the cycle's name in the results.
+/// wherever it is used next (a checkpoint's, resumed from another folder); see
+/// [`anchor_cycle_paths`] for `[[cycles]]` files, whose path is also the cycle's name in the results.
 pub fn anchor_map_paths(config: &mut Config, config_path: Option<&Path>) {
     let dir = config_path.and_then(Path::parent);
     let maps = &mut config.maps;

@@ -273,11 +273,19 @@ fn apply_overrides(config: &mut Config, overrides: Overrides) -> Result<()> {
 /// and sets up the study with `config`; also returns `config` as it goes into the results folder
 /// (the cycles and maps used, as absolute paths: [`inputs::config_for_results`]).
 fn build_study(common: &CommonArgs, config: &Config) -> Result<(Study, Config)> {
+    build_study_named(common, config, &[])
+}
+
+/// [`build_study`] with the names of the configuration's `[[cycles]]` files
+/// ([`inputs::anchor_cycle_paths`]); `--cycle` flags, which replace them, keep their own names.
+fn build_study_named(
+    common: &CommonArgs,
+    config: &Config,
+    cycle_names: &[String],
+) -> Result<(Study, Config)> {
     let specs = inputs::cycle_specs(&common.cycle, config, common.config.as_deref())?;
-    let cycles = specs
-        .iter()
-        .map(|(spec, weight)| Ok((inputs::cycle(spec)?, *weight)))
-        .collect::<Result<Vec<_>>>()?;
+    let names = if common.cycle.is_empty() { cycle_names } else { &[] };
+    let cycles = inputs::cycles_named(&specs, names)?;
     let (engine_path, motor_path) = common.map_paths(config);
     let engine = inputs::engine_map(engine_path.as_deref())?;
     let motor = inputs::motor_map(motor_path.as_deref())?;

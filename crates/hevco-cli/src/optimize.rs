@@ -66,18 +66,27 @@ pub(crate) fn run_optimize(a: OptimizeArgs) -> Result<Outcome> {
         Some(dir) => Some(read_checkpoint(dir)?),
         None => None,
     };
-    let mut config = match &resumed {
-        Some(state) => state.config.clone(),
+    let (mut config, cycle_names) = match &resumed {
+        Some(state) => (state.config.clone(), state.cycle_names.clone()),
         None => {
             let mut config = a.common.load_config()?;
-            // The checkpoint keeps this configuration: its maps by absolute paths, so that
-            // `--resume` finds them from any folder, as the first run found them.
+            // The checkpoint keeps this configuration: its maps and cycle files by absolute paths,
+            // so that `--resume` finds them from any folder, as the first run found them, and the
+            // cycles' names (the paths as this run reads them) beside it.
             inputs::anchor_map_paths(&mut config, a.common.config.as_deref());
-            config
+            let names = inputs::anchor_cycle_paths(&mut config, a.common.config.as_deref());
+            (
+                config,
+                if a.common.cycle.is_empty() {
+                    names
+                } else {
+                    Vec::new()
+                },
+            )
         }
     };
     a.study.apply(&mut config)?;
-    let (study, recorded) = build_study(&a.common, &config)?;
+    let (study, recorded) = build_study_named(&a.common, &config, &cycle_names)?;
     let staging = a.run.staging(&OPTIMIZE)?;
     let checkpoint_dir = a.checkpoint.clone().or_else(|| a.resume.clone());
     if let Some(dir) = &checkpoint_dir {
@@ -93,7 +102,10 @@ pub(crate) fn run_optimize(a: OptimizeArgs) -> Result<Outcome> {
     }
     let mut state = match resumed {
         Some(state) => state,
-        None => study.start()?,
+        None => StudyState {
+            cycle_names,
+            ..study.start()?
+        },
     };
     let pool = thread_pool(a.run.threads)?;
     let stop = interrupt_flag();

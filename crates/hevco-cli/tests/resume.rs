@@ -196,3 +196,133 @@ fn resume_finds_the_configs_relative_maps_from_another_folder() {
         assert!(config.contains(&path), "{path} not in {config}");
     }
 }
+
+/// `[[cycles]]` files named relative to the config file are found again by `--resume` from another
+/// folder, and keep their name in the results (the path as the first run read it, not the absolute
+/// path the checkpoint reads them from); built-in cycles stay built in.
+#[test]
+fn resume_finds_the_configs_relative_cycles_from_another_folder() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (cycles, other) = (tmp.path().join("sub/cycles"), tmp.path().join("other"));
+    std::fs::create_dir_all(&cycles).unwrap();
+    std::fs::create_dir(&other).unwrap();
+    let shared_cycle = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/cycles/hwfet.csv");
+    std::fs::copy(shared_cycle, cycles.join("hw.csv")).unwrap();
+    std::fs::write(
+        tmp.path().join("sub/study.toml"),
+        format!(
+            "{}[[cycles]]\npath = \"cycles/hw.csv\"\nweight = 0.7\n[[cycles]]\npath = \"udds\"\nweight = 0.3\n",
+            common::SMALL
+        ),
+    )
+    .unwrap();
+    let first = common::hevco(
+        tmp.path(),
+        &[
+            "optimize",
+            "-q",
+            "--config",
+            "sub/study.toml",
+            "--checkpoint",
+            "ck",
+            "--out",
+            "first",
+        ],
+    );
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let resumed = common::hevco(
+        &other,
+        &["optimize", "-q", "--resume", "../ck", "--out", "../resumed"],
+    );
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    let (first_dir, resumed_dir) = (tmp.path().join("first"), tmp.path().join("resumed"));
+    let result = result_without_timing(&resumed_dir.join("result.json"));
+    assert_eq!(result, result_without_timing(&first_dir.join("result.json")));
+    // The names as a run that reads the config file from `tmp` gives them.
+    let names: Vec<&str> = result["after"]["per_cycle"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["cycle"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["sub/cycles/hw.csv", "UDDS"], "{result}");
+    assert!(
+        result["cycle"].as_str().unwrap().contains("sub/cycles/hw.csv"),
+        "{result}"
+    );
+    let read = |dir: &Path, file: &str| std::fs::read_to_string(dir.join(file)).unwrap();
+    let tables_without_timing = |dir: &Path| -> String {
+        let tables = read(dir, "tables.md");
+        tables.lines().filter(|l| !l.starts_with("Search:")).collect()
+    };
+    assert_eq!(
+        tables_without_timing(&resumed_dir),
+        tables_without_timing(&first_dir)
+    );
+    assert!(tables_without_timing(&resumed_dir).contains("| sub/cycles/hw.csv | 0.700 |"));
+    assert!(read(&resumed_dir, "report.html").contains("sub/cycles/hw.csv"));
+    // The results' config.toml names the file by its absolute path, as before.
+    let config = read(&resumed_dir, "config.toml");
+    let path = cycles.join("hw.csv").display().to_string();
+    assert!(config.contains(&path), "{path} not in {config}");
+    assert_eq!(config, read(&first_dir, "config.toml"));
+}
+
+/// A checkpoint written before the cycle files were kept absolute (their paths as written, no
+/// `cycle_names`) still resumes from the config file's folder, as it did.
+#[test]
+fn a_checkpoint_with_the_cycles_as_written_resumes_from_the_configs_folder() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sub = tmp.path().join("sub");
+    std::fs::create_dir_all(sub.join("cycles")).unwrap();
+    let shared_cycle = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/cycles/hwfet.csv");
+    std::fs::copy(shared_cycle, sub.join("cycles/hw.csv")).unwrap();
+    std::fs::write(
+        sub.join("study.toml"),
+        format!("{}[[cycles]]\npath = \"cycles/hw.csv\"\n", common::SMALL),
+    )
+    .unwrap();
+    let first = common::hevco(
+        &sub,
+        &[
+            "optimize",
+            "-q",
+            "--config",
+            "study.toml",
+            "--checkpoint",
+            "ck",
+            "--out",
+            "first",
+        ],
+    );
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    // The checkpoint as hevco wrote it before: the path as written, no names.
+    let state_file = sub.join("ck/state.json");
+    let mut state: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&state_file).unwrap()).unwrap();
+    assert_eq!(state["cycle_names"], serde_json::json!(["cycles/hw.csv"]));
+    state.as_object_mut().unwrap().remove("cycle_names");
+    state["config"]["cycles"][0]["path"] = "cycles/hw.csv".into();
+    std::fs::write(&state_file, serde_json::to_vec(&state).unwrap()).unwrap();
+    let resumed = common::hevco(&sub, &["optimize", "-q", "--resume", "ck", "--out", "resumed"]);
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    let result = result_without_timing(&sub.join("resumed/result.json"));
+    assert_eq!(result, result_without_timing(&sub.join("first/result.json")));
+    assert_eq!(result["after"]["per_cycle"][0]["cycle"], "cycles/hw.csv");
+}

@@ -18,6 +18,7 @@ impl Study {
             history: Vec::new(),
             convergence: Vec::new(),
             elapsed_s: 0.0,
+            cycle_names: Vec::new(),
         })
     }
 

@@ -280,6 +280,12 @@ pub struct StudyState {
     /// Wall time spent so far, s, as the caller measured it (the library reads no clock; `hevco
     /// optimize` and the Python bindings add the time of each run).
     pub elapsed_s: f64,
+    /// The names the results give the cycles of `config`'s `[[cycles]]`, one per entry, when the caller
+    /// made their paths absolute so that the study resumes from any folder (`hevco optimize` does:
+    /// the name stays the path as the first run read it). Empty otherwise, and in checkpoints
+    /// written before it: the names are then the paths as written.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub cycle_names: Vec<String>,
 }
 
 /// Progress of the outer loop, for observers.
