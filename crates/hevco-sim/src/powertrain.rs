@@ -250,10 +250,6 @@ pub(crate) struct MotorFlows {
 pub(crate) struct StepFlows {
     /// Wheel power demanded by the cycle (negative = braking), W.
     pub(crate) pwr_demand_w: f64,
-    /// The engine path, when the engine delivers power (`pwr_ice_w > 0`).
-    pub(crate) engine: Option<EngineFlows>,
-    /// The motor path, when the motor carries power (`pwr_em_w ≠ 0`).
-    pub(crate) motor: Option<MotorFlows>,
     /// Friction brake power, W (positive).
     pub(crate) pwr_friction_w: f64,
     /// DC bus power: inverter DC plus auxiliaries, W.

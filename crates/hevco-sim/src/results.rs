@@ -26,7 +26,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::ems::Mode;
-use crate::powertrain::StepFlows;
+use crate::powertrain::{EngineFlows, MotorFlows, StepFlows};
 
 /// Joules in a kilowatt-hour.
 pub(crate) const J_PER_KWH: f64 = 3.6e6;
@@ -102,18 +102,6 @@ impl EnergyBooks {
     /// `fuel_rate · dt · LHV`. Every expression is the one the golden summaries were recorded with.
     #[inline(always)]
     pub(crate) fn add(&mut self, flows: &StepFlows, dt_s: f64) {
-        if let Some(e) = &flows.engine {
-            let nrg_fuel_j = e.fuel_rate_g_s * dt_s * e.fuel_lhv_j_per_g;
-            self.fuel += nrg_fuel_j;
-            self.loss_engine += nrg_fuel_j - e.pwr_shaft_w * dt_s;
-            self.loss_clutch += (e.pwr_shaft_w - e.pwr_gb_in_w) * dt_s;
-            self.loss_gearbox += (e.pwr_gb_in_w - e.pwr_wheel_w) * dt_s;
-        }
-        if let Some(m) = &flows.motor {
-            self.loss_reduction += (m.pwr_shaft_w - m.pwr_wheel_w) * dt_s;
-            self.loss_motor += (m.pwr_elec_w - m.pwr_shaft_w) * dt_s;
-            self.loss_inverter += (m.pwr_inv_dc_w - m.pwr_elec_w) * dt_s;
-        }
         self.loss_dcdc += (flows.pwr_batt_w - flows.pwr_bus_w) * dt_s;
         self.aux += flows.pwr_aux_w * dt_s;
         if flows.pwr_chem_w >= 0.0 {
@@ -129,6 +117,25 @@ impl EnergyBooks {
         }
         self.friction_brake += flows.pwr_friction_w * dt_s;
         self.unmet += flows.pwr_unmet_w * dt_s;
+    }
+
+    /// Adds the engine's energies of a step in which it runs, `flows × dt_s`, J; the step's fuel
+    /// energy is `fuel_rate · dt · LHV`.
+    #[inline(always)]
+    pub(crate) fn add_engine(&mut self, e: &EngineFlows, dt_s: f64) {
+        let nrg_fuel_j = e.fuel_rate_g_s * dt_s * e.fuel_lhv_j_per_g;
+        self.fuel += nrg_fuel_j;
+        self.loss_engine += nrg_fuel_j - e.pwr_shaft_w * dt_s;
+        self.loss_clutch += (e.pwr_shaft_w - e.pwr_gb_in_w) * dt_s;
+        self.loss_gearbox += (e.pwr_gb_in_w - e.pwr_wheel_w) * dt_s;
+    }
+
+    /// Adds the motor chain's energies of a step in which the motor carries power, `flows × dt_s`, J.
+    #[inline(always)]
+    pub(crate) fn add_motor(&mut self, m: &MotorFlows, dt_s: f64) {
+        self.loss_reduction += (m.pwr_shaft_w - m.pwr_wheel_w) * dt_s;
+        self.loss_motor += (m.pwr_elec_w - m.pwr_shaft_w) * dt_s;
+        self.loss_inverter += (m.pwr_inv_dc_w - m.pwr_elec_w) * dt_s;
     }
 
     /// Sources − sinks of the balance (module docs): `fuel + battery_out − battery_in − (traction_wheel
@@ -487,11 +494,10 @@ pub struct SimOptions {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::powertrain::{EngineFlows, MotorFlows};
 
     /// One step's flows that balance: engine and motor both drive the wheels (demand = their wheel
     /// powers − friction + unmet), every stage loses something, the pack discharges.
-    fn balanced_flows() -> StepFlows {
+    fn balanced_flows() -> (StepFlows, EngineFlows, MotorFlows) {
         let engine = EngineFlows {
             fuel_rate_g_s: 2.0,
             fuel_lhv_j_per_g: 42_600.0,
@@ -506,10 +512,8 @@ mod tests {
             pwr_inv_dc_w: 11_000.0,
         };
         let (pwr_aux_w, pwr_batt_w, pwr_loss_batt_w) = (300.0, 11_900.0, 400.0);
-        StepFlows {
+        let flows = StepFlows {
             pwr_demand_w: 27_000.0 + 9_000.0 - 500.0 + 250.0,
-            engine: Some(engine),
-            motor: Some(motor),
             pwr_friction_w: 500.0,
             pwr_bus_w: motor.pwr_inv_dc_w + pwr_aux_w,
             pwr_aux_w,
@@ -517,16 +521,24 @@ mod tests {
             pwr_chem_w: pwr_batt_w + pwr_loss_batt_w,
             pwr_loss_batt_w,
             pwr_unmet_w: 250.0,
-        }
+        };
+        (flows, engine, motor)
+    }
+
+    /// The books of one whole step: both paths, then the rest, as the time loop adds them.
+    fn add_step(books: &mut EnergyBooks, (flows, e, m): &(StepFlows, EngineFlows, MotorFlows), dt: f64) {
+        books.add_engine(e, dt);
+        books.add_motor(m, dt);
+        books.add(flows, dt);
     }
 
     #[test]
     fn add_books_every_flow_of_a_step_times_dt() {
-        let flows = balanced_flows();
-        let (e, m) = (flows.engine.unwrap(), flows.motor.unwrap());
+        let step = balanced_flows();
+        let (flows, e, m) = step;
         let dt = 0.5;
         let mut books = EnergyBooks::default();
-        books.add(&flows, dt);
+        add_step(&mut books, &step, dt);
         assert_eq!(books.fuel, 2.0 * 0.5 * 42_600.0);
         assert_eq!(books.loss_engine, books.fuel - e.pwr_shaft_w * dt);
         assert_eq!(books.loss_clutch, 1_000.0 * dt);
@@ -554,7 +566,7 @@ mod tests {
             ..flows
         };
         let mut books = EnergyBooks::default();
-        books.add(&charging_braking, 2.0);
+        add_step(&mut books, &(charging_braking, e, m), 2.0);
         assert_eq!((books.battery_out, books.battery_in), (0.0, 6_000.0));
         assert_eq!((books.traction_wheel, books.braking_wheel), (0.0, -8_000.0));
     }
@@ -572,11 +584,8 @@ mod tests {
             loss_inverter: -0.0,
             ..Default::default()
         };
-        let flows = StepFlows {
-            engine: None,
-            motor: None,
-            ..balanced_flows()
-        };
+        // A step without the engine and the motor paths: only `add` of the rest.
+        let (flows, _, _) = balanced_flows();
         let mut books = paths_idle;
         books.add(&flows, 1.0);
         // Only the books of what always runs moved (Debug shows the sign of a zero; `==` does not).

@@ -11,7 +11,7 @@
 use crate::battery::{Cell, CellLimits, CellState, ExpCache};
 use crate::ems::{EmsParams, Mode};
 use crate::error::SimError;
-use crate::powertrain::{EnginePoint, MotorPoint, Powertrain, StepFlows};
+use crate::powertrain::{EngineFlows, EnginePoint, MotorPoint, Powertrain, StepFlows};
 use crate::results::{
     charge_corrected_fuel_g, mean_engine_efficiency, ConstraintCheck, ConstraintLimits, Constraints,
     EnergyBooks, PowerDemandCheck, SimOptions, SimResult, SimSummary, Trace, TraceStart,
@@ -107,14 +107,17 @@ impl LoopState {
 
     /// The step's sums: fuel (when the engine ran), an unmet step, the extremes.
     #[inline(always)]
-    fn record(&mut self, flows: &StepFlows, c_rate: f64, dt_s: f64, unmet_tolerance_w: f64) {
+    fn record(&mut self, flows: &StepFlows, c_rate: f64, unmet_tolerance_w: f64) {
         if flows.pwr_unmet_w > unmet_tolerance_w {
             self.unmet_steps += 1;
         }
         self.record_extremes(c_rate);
-        if let Some(e) = &flows.engine {
-            self.fuel_g += e.fuel_rate_g_s * dt_s;
-        }
+    }
+
+    /// The fuel burnt in a step in which the engine runs.
+    #[inline(always)]
+    fn record_fuel(&mut self, engine: &EngineFlows, dt_s: f64) {
+        self.fuel_g += engine.fuel_rate_g_s * dt_s;
     }
 
     /// The C-rate and SoC extremes, with the step's C-rate and the SoC at its end.
@@ -204,11 +207,22 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
         let (gears_filled, engine_on) = (ctx.avail.filled, ctx.engine_on);
         state.record_engine(engine_on, pwr_ice_w, mode);
 
+        // Engine path (the gears the controller filled are not looked up again).
+        let mut engine_point = EnginePoint::OFF;
+        if pwr_ice_w > 0.0 {
+            let mut avail = pt.availability(w_wheel, &mut gear_pwr, &mut trq_full_nm);
+            avail.filled = gears_filled;
+            engine_point = pt.engine_point(w_wheel, pwr_ice_w, &mut avail);
+            let engine = engine_point.flows(pwr_ice_w, fuel_lhv_j_per_g);
+            state.record_fuel(&engine, dt);
+            books.add_engine(&engine, dt);
+        }
+
         // Motor path, then the bus through the DC-DC to the pack.
-        let (mut motor_point, mut motor) = (MotorPoint::OFF, None);
+        let mut motor_point = MotorPoint::OFF;
         if pwr_em_w != 0.0 {
             motor_point = pt.motor_point(w_em, loc_em, pwr_em_w);
-            motor = Some(motor_point.flows(pwr_em_w));
+            books.add_motor(&motor_point.flows(pwr_em_w), dt);
         }
         let pwr_inv_dc_w = motor_point.pwr_inv_dc_w;
         let pwr_batt_w = pt.pack_power_w(pwr_inv_dc_w);
@@ -222,19 +236,8 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
             dt,
             &mut state.rc_decay,
         );
-        // Engine path, after the cell step which does not need it (so that its values are not held
-        // across the cell step; the gears the controller filled are not looked up again).
-        let (mut engine_point, mut engine) = (EnginePoint::OFF, None);
-        if pwr_ice_w > 0.0 {
-            let mut avail = pt.availability(w_wheel, &mut gear_pwr, &mut trq_full_nm);
-            avail.filled = gears_filled;
-            engine_point = pt.engine_point(w_wheel, pwr_ice_w, &mut avail);
-            engine = Some(engine_point.flows(pwr_ice_w, fuel_lhv_j_per_g));
-        }
         let flows = StepFlows {
             pwr_demand_w: step.pwr_wheel_w,
-            engine,
-            motor,
             pwr_friction_w: pwr_fric_w,
             pwr_bus_w: pwr_inv_dc_w + pt.aux_w,
             pwr_aux_w: pt.aux_w,
@@ -246,7 +249,7 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
         };
         // The loop's state, then the books (measured: fewer instructions per step than the other order).
         let c_rate = cs.current_a * inv_capacity_ah;
-        state.record(&flows, c_rate, dt, unmet_tolerance_w);
+        state.record(&flows, c_rate, unmet_tolerance_w);
         mode_time_s[mode as usize] += dt;
         books.add(&flows, dt);
 
@@ -261,7 +264,7 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
             tr.soc.push(state.cell.soc);
             tr.c_rate.push(c_rate);
             tr.mode.push(mode as u8);
-            tr.gear.push(if flows.engine.is_some() {
+            tr.gear.push(if pwr_ice_w > 0.0 {
                 (engine_point.gear_idx + 1) as u8
             } else {
                 0
