@@ -1,9 +1,9 @@
 //! The powertrain kernel: the fixed parameters of a run gathered once ([`Powertrain`]), the engine's
 //! availability per gear at a wheel speed ([`EngineAvailability`]), and the operating points of the
 //! engine ([`EnginePoint`], gear rule of [`crate::transmission`]) and of the motor's electrical chain
-//! ([`MotorPoint`]) for a wheel-side power, and the named power flows of one step ([`StepFlows`]: the
-//! engine's, the motor chain's, the bus and the pack's) from which the time loop keeps its energy books
-//! ([`crate::results::EnergyBooks::add`]). Every controller and the time loop see the components only
+//! ([`MotorPoint`]) for a wheel-side power, and the named power flows of one step (the engine's
+//! [`EngineFlows`], the motor chain's [`MotorFlows`], and [`StepFlows`]: the wheel's, the bus's and the
+//! pack's) from which the time loop keeps its energy books ([`crate::results::EnergyBooks`]). Every controller and the time loop see the components only
 //! through this module, so that the rules, the ECMS and the DP evaluate exactly the same models.
 //!
 //! Stage conversions follow the β convention of NOTES: motoring input = output / η, generating
@@ -243,9 +243,9 @@ pub(crate) struct MotorFlows {
     pub(crate) pwr_inv_dc_w: f64,
 }
 
-/// The named power flows of one step, W: what the engine path, the motor path and the cell step
-/// produced, from which [`crate::results::EnergyBooks::add`] keeps every energy book. A path that
-/// did not run is `None` (its books are not touched that step).
+/// The named power flows of one step besides the engine's and the motor chain's, W: the wheel's, the
+/// bus's and what the cell step produced, from which [`crate::results::EnergyBooks::add`] keeps their
+/// books (the engine's and the motor's are [`EngineFlows`] and [`MotorFlows`], booked by their paths).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct StepFlows {
     /// Wheel power demanded by the cycle (negative = braking), W.

@@ -1,8 +1,11 @@
 //! What a run yields: the summary (fuel, SoC, C-rate), the energy books, the constraints of eq. 21–23
 //! as data, and the optional per-step trace.
 //!
-//! **Energy books** (J while summed, kWh in the summary), each step's named power flows
-//! ([`crate::powertrain::StepFlows`]) × Δt summed by [`EnergyBooks::add`], which balance per run:
+//! **Energy books** (J while summed, kWh in the summary), each step's named power flows × Δt summed
+//! only by [`EnergyBooks`]' methods: [`EnergyBooks::add_engine`] ([`crate::powertrain::EngineFlows`],
+//! when the engine runs), [`EnergyBooks::add_motor`] ([`crate::powertrain::MotorFlows`], when the motor
+//! carries power) and [`EnergyBooks::add`] (the rest, [`crate::powertrain::StepFlows`]); they balance
+//! per run:
 //! `fuel + battery_out − battery_in = traction_wheel − unmet + braking_wheel + friction_brake +
 //! Σ losses + aux`, with losses of the engine (fuel energy − brake work), clutch slip, gearbox,
 //! motor reduction, motor, inverter, DC-DC and battery. The residual of this equation is reported; it is
@@ -96,10 +99,11 @@ pub struct EnergyBooks {
 }
 
 impl EnergyBooks {
-    /// Adds one step's energies, `flows × dt_s`, J: the one place the time loop keeps its books.
-    /// The engine's books move only when the engine ran and the motor chain's only when the motor
-    /// carried power (a step without them leaves them untouched, not `+= 0`); the step's fuel energy is
-    /// `fuel_rate · dt · LHV`. Every expression is the one the golden summaries were recorded with.
+    /// Adds one step's energies of the wheel, the friction brakes, the bus and the pack, `flows × dt_s`,
+    /// J. The engine's and the motor chain's books are added by [`EnergyBooks::add_engine`] and
+    /// [`EnergyBooks::add_motor`], called only when the engine ran and when the motor carried power (a
+    /// step without them leaves them untouched, not `+= 0`). Every expression is the one the golden
+    /// summaries were recorded with.
     #[inline(always)]
     pub(crate) fn add(&mut self, flows: &StepFlows, dt_s: f64) {
         self.loss_dcdc += (flows.pwr_batt_w - flows.pwr_bus_w) * dt_s;

@@ -1,12 +1,16 @@
 //! The backward-facing time loop, generic over the [`Controller`] of a run (one monomorphised loop per
 //! controller, no dynamic dispatch per step). Each step reads as: the [`StepContext`] → the controller's
-//! [`Split`] → the motor path of [`crate::powertrain`] and the cell step of [`crate::battery`] → the
-//! engine path (after the cell step, which does not need it) → the step's named power flows
-//! ([`StepFlows`]) → the loop's state (`LoopState`: cell state, SoC and C-rate extremes, fuel, unmet
-//! steps, engine starts; and the time per mode) → the energy books ([`EnergyBooks::add`], the only
-//! place they are summed) → the trace. At the end the books are closed ([`EnergyBooks::closed_kwh`])
-//! and the constraints of eq. 21–23 graded ([`crate::results`]). The loop allocates nothing per step;
-//! a [`Trace`] is filled only when asked for, into vectors reserved before the loop.
+//! [`Split`] → the engine path of [`crate::powertrain`] and its books ([`EnergyBooks::add_engine`]) →
+//! the motor path and its books ([`EnergyBooks::add_motor`], at once, so that its powers are not held
+//! across the cell step) → the cell step of [`crate::battery`] → the step's other named power flows
+//! ([`StepFlows`]: wheel, friction, bus, pack) → the loop's state (`LoopState`: cell state, SoC and
+//! C-rate extremes, fuel, unmet steps, engine starts; and the time per mode) → their books
+//! ([`EnergyBooks::add`]; the books are summed only in these `EnergyBooks` methods, from named flows)
+//! → the trace. At the end the books are closed ([`EnergyBooks::closed_kwh`]) and the constraints of
+//! eq. 21–23 graded ([`crate::results`]). The loop allocates nothing per step; a [`Trace`] is filled
+//! only when asked for, into vectors reserved before the loop (its columns that are the cycle's own,
+//! time, speed and wheel demand, copied once after it). The order of these statements was chosen by
+//! instruction counts (`examples/loop_count.rs`).
 
 use crate::battery::{Cell, CellLimits, CellState, ExpCache};
 use crate::ems::{EmsParams, Mode};
@@ -206,6 +210,7 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
         } = policy.decide(&mut ctx);
         let (gears_filled, engine_on) = (ctx.avail.filled, ctx.engine_on);
         state.record_engine(engine_on, pwr_ice_w, mode);
+        mode_time_s[mode as usize] += dt;
 
         // Engine path (the gears the controller filled are not looked up again).
         let mut engine_point = EnginePoint::OFF;
@@ -250,13 +255,9 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
         // The loop's state, then the books (measured: fewer instructions per step than the other order).
         let c_rate = cs.current_a * inv_capacity_ah;
         state.record(&flows, c_rate, unmet_tolerance_w);
-        mode_time_s[mode as usize] += dt;
         books.add(&flows, dt);
 
         if let Some(tr) = trace.as_mut().filter(|_| TRACE) {
-            tr.time_s.push(demand.time_s[i]);
-            tr.speed_mps.push(step.speed_mps);
-            tr.pwr_demand_w.push(flows.pwr_demand_w);
             tr.pwr_ice_w.push(pwr_ice_w);
             tr.pwr_em_w.push(pwr_em_w);
             tr.pwr_friction_w.push(flows.pwr_friction_w);
@@ -274,6 +275,12 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
             tr.trq_em_nm.push(motor_point.trq_em);
             tr.fuel_rate_g_s.push(engine_point.fuel_rate);
         }
+    }
+    if let Some(tr) = trace.as_mut() {
+        // The columns that are the cycle's own (time, speed, wheel demand), copied once after the loop.
+        tr.time_s.extend_from_slice(&demand.time_s[..demand.steps.len()]);
+        tr.speed_mps.extend(demand.steps.iter().map(|s| s.speed_mps));
+        tr.pwr_demand_w.extend(demand.steps.iter().map(|s| s.pwr_wheel_w));
     }
     Ok(SimResult {
         summary: summary(
