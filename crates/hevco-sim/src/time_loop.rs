@@ -1,17 +1,21 @@
 //! The backward-facing time loop, generic over the [`Controller`] of a run (one monomorphised loop per
 //! controller, no dynamic dispatch per step). Each step reads as: the [`StepContext`] → the controller's
-//! [`Split`] → the motor path of [`crate::powertrain`] and the cell step of [`crate::battery`] → the
-//! engine path (after the cell step, which does not need it) → the step's named power flows
-//! ([`StepFlows`]) → the loop's state (`LoopState`: cell state, SoC and C-rate extremes, fuel, unmet
-//! steps, engine starts; and the time per mode) → the energy books ([`EnergyBooks::add`], the only
-//! place they are summed) → the trace. At the end the books are closed ([`EnergyBooks::closed_kwh`])
-//! and the constraints of eq. 21–23 graded ([`crate::results`]). The loop allocates nothing per step;
-//! a [`Trace`] is filled only when asked for, into vectors reserved before the loop.
+//! [`Split`] → the engine path of [`crate::powertrain`] and its books ([`EnergyBooks::add_engine`]) →
+//! the motor path and its books ([`EnergyBooks::add_motor`], at once, so that its powers are not held
+//! across the cell step) → the cell step of [`crate::battery`] → the step's other named power flows
+//! ([`StepFlows`]: wheel, friction, bus, pack) → the loop's state (`LoopState`: cell state, SoC and
+//! C-rate extremes, fuel, unmet steps, engine starts; and the time per mode) → their books
+//! ([`EnergyBooks::add`]; the books are summed only in these `EnergyBooks` methods, from named flows)
+//! → the trace. At the end the books are closed ([`EnergyBooks::closed_kwh`]) and the constraints of
+//! eq. 21–23 graded ([`crate::results`]). The loop allocates nothing per step; a [`Trace`] is filled
+//! only when asked for, into vectors reserved before the loop (its columns that are the cycle's own,
+//! time, speed and wheel demand, copied once after it). The order of these statements was chosen by
+//! instruction counts (`examples/loop_count.rs`).
 
 use crate::battery::{Cell, CellLimits, CellState, ExpCache};
 use crate::ems::{EmsParams, Mode};
 use crate::error::SimError;
-use crate::powertrain::{EnginePoint, MotorPoint, Powertrain, StepFlows};
+use crate::powertrain::{EngineFlows, EnginePoint, MotorPoint, Powertrain, StepFlows};
 use crate::results::{
     charge_corrected_fuel_g, mean_engine_efficiency, ConstraintCheck, ConstraintLimits, Constraints,
     EnergyBooks, PowerDemandCheck, SimOptions, SimResult, SimSummary, Trace, TraceStart,
@@ -107,14 +111,17 @@ impl LoopState {
 
     /// The step's sums: fuel (when the engine ran), an unmet step, the extremes.
     #[inline(always)]
-    fn record(&mut self, flows: &StepFlows, c_rate: f64, dt_s: f64, unmet_tolerance_w: f64) {
+    fn record(&mut self, flows: &StepFlows, c_rate: f64, unmet_tolerance_w: f64) {
         if flows.pwr_unmet_w > unmet_tolerance_w {
             self.unmet_steps += 1;
         }
         self.record_extremes(c_rate);
-        if let Some(e) = &flows.engine {
-            self.fuel_g += e.fuel_rate_g_s * dt_s;
-        }
+    }
+
+    /// The fuel burnt in a step in which the engine runs.
+    #[inline(always)]
+    fn record_fuel(&mut self, engine: &EngineFlows, dt_s: f64) {
+        self.fuel_g += engine.fuel_rate_g_s * dt_s;
     }
 
     /// The C-rate and SoC extremes, with the step's C-rate and the SoC at its end.
@@ -203,12 +210,24 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
         } = policy.decide(&mut ctx);
         let (gears_filled, engine_on) = (ctx.avail.filled, ctx.engine_on);
         state.record_engine(engine_on, pwr_ice_w, mode);
+        mode_time_s[mode as usize] += dt;
+
+        // Engine path (the gears the controller filled are not looked up again).
+        let mut engine_point = EnginePoint::OFF;
+        if pwr_ice_w > 0.0 {
+            let mut avail = pt.availability(w_wheel, &mut gear_pwr, &mut trq_full_nm);
+            avail.filled = gears_filled;
+            engine_point = pt.engine_point(w_wheel, pwr_ice_w, &mut avail);
+            let engine = engine_point.flows(pwr_ice_w, fuel_lhv_j_per_g);
+            state.record_fuel(&engine, dt);
+            books.add_engine(&engine, dt);
+        }
 
         // Motor path, then the bus through the DC-DC to the pack.
-        let (mut motor_point, mut motor) = (MotorPoint::OFF, None);
+        let mut motor_point = MotorPoint::OFF;
         if pwr_em_w != 0.0 {
             motor_point = pt.motor_point(w_em, loc_em, pwr_em_w);
-            motor = Some(motor_point.flows(pwr_em_w));
+            books.add_motor(&motor_point.flows(pwr_em_w), dt);
         }
         let pwr_inv_dc_w = motor_point.pwr_inv_dc_w;
         let pwr_batt_w = pt.pack_power_w(pwr_inv_dc_w);
@@ -222,19 +241,8 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
             dt,
             &mut state.rc_decay,
         );
-        // Engine path, after the cell step which does not need it (so that its values are not held
-        // across the cell step; the gears the controller filled are not looked up again).
-        let (mut engine_point, mut engine) = (EnginePoint::OFF, None);
-        if pwr_ice_w > 0.0 {
-            let mut avail = pt.availability(w_wheel, &mut gear_pwr, &mut trq_full_nm);
-            avail.filled = gears_filled;
-            engine_point = pt.engine_point(w_wheel, pwr_ice_w, &mut avail);
-            engine = Some(engine_point.flows(pwr_ice_w, fuel_lhv_j_per_g));
-        }
         let flows = StepFlows {
             pwr_demand_w: step.pwr_wheel_w,
-            engine,
-            motor,
             pwr_friction_w: pwr_fric_w,
             pwr_bus_w: pwr_inv_dc_w + pt.aux_w,
             pwr_aux_w: pt.aux_w,
@@ -246,14 +254,10 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
         };
         // The loop's state, then the books (measured: fewer instructions per step than the other order).
         let c_rate = cs.current_a * inv_capacity_ah;
-        state.record(&flows, c_rate, dt, unmet_tolerance_w);
-        mode_time_s[mode as usize] += dt;
+        state.record(&flows, c_rate, unmet_tolerance_w);
         books.add(&flows, dt);
 
         if let Some(tr) = trace.as_mut().filter(|_| TRACE) {
-            tr.time_s.push(demand.time_s[i]);
-            tr.speed_mps.push(step.speed_mps);
-            tr.pwr_demand_w.push(flows.pwr_demand_w);
             tr.pwr_ice_w.push(pwr_ice_w);
             tr.pwr_em_w.push(pwr_em_w);
             tr.pwr_friction_w.push(flows.pwr_friction_w);
@@ -261,7 +265,7 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
             tr.soc.push(state.cell.soc);
             tr.c_rate.push(c_rate);
             tr.mode.push(mode as u8);
-            tr.gear.push(if flows.engine.is_some() {
+            tr.gear.push(if pwr_ice_w > 0.0 {
                 (engine_point.gear_idx + 1) as u8
             } else {
                 0
@@ -271,6 +275,12 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
             tr.trq_em_nm.push(motor_point.trq_em);
             tr.fuel_rate_g_s.push(engine_point.fuel_rate);
         }
+    }
+    if let Some(tr) = trace.as_mut() {
+        // The columns that are the cycle's own (time, speed, wheel demand), copied once after the loop.
+        tr.time_s.extend_from_slice(&demand.time_s[..demand.steps.len()]);
+        tr.speed_mps.extend(demand.steps.iter().map(|s| s.speed_mps));
+        tr.pwr_demand_w.extend(demand.steps.iter().map(|s| s.pwr_wheel_w));
     }
     Ok(SimResult {
         summary: summary(
