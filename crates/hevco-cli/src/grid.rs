@@ -18,16 +18,16 @@ pub(crate) struct ParetoArgs {
     study: StudyFlags,
 }
 
-/// The files of `hevco sweep`'s results folder.
+/// The files of `hevco sweep`'s results folder (`hevco::export` lays it out).
 pub(crate) const SWEEP: results::Spec = results::Spec {
     command: "sweep",
-    files: &["config.toml", "sweep.csv", "sweep_cost.svg", "sweep_fuel.svg"],
+    files: hevco::export::SWEEP_FILES,
 };
 
-/// The files of `hevco pareto`'s results folder.
+/// The files of `hevco pareto`'s results folder (`hevco::export` lays it out).
 pub(crate) const PARETO: results::Spec = results::Spec {
     command: "pareto",
-    files: &["config.toml", "pareto.csv", "pareto.json", "pareto.svg"],
+    files: hevco::export::PARETO_FILES,
 };
 
 #[derive(Debug, Args)]
@@ -73,9 +73,9 @@ pub(crate) fn run_sweep(a: SweepArgs) -> Result<Outcome> {
     let bar = progress_bar(a.run.quiet, n, "sweep");
     let points = pool.install(|| sweep::sweep_observed(&study, &ice, &batt, &em, |_| bar.inc(1)));
     bar.finish_and_clear();
-    staging.write("config.toml", recorded.to_toml_string().as_bytes())?;
-    staging.write("sweep.csv", sweep::sweep_csv(&points).as_bytes())?;
-    figures::write_sweep_figures(&staging, &points)?;
+    for file in hevco::export::sweep_folder(&recorded, &points)? {
+        staging.write(file.name, &file.bytes)?;
+    }
     let dir = staging.commit()?;
     let n_feasible = points.iter().filter(|p| p.feasible).count();
     output::print(&format!(
@@ -132,11 +132,9 @@ pub(crate) fn run_pareto(a: ParetoArgs) -> Result<Outcome> {
         Err(e) => return Err(e.into()),
     };
     result.elapsed_s = started.elapsed().as_secs_f64();
-    staging.write("config.toml", recorded.to_toml_string().as_bytes())?;
-    staging.write("pareto.csv", hevco::pareto::pareto_csv(&result).as_bytes())?;
-    staging.write("pareto.json", serde_json::to_string_pretty(&result)?.as_bytes())?;
-    let svg = hevco::plots::pareto_svg(&result).context("drawing the Pareto front")?;
-    staging.write("pareto.svg", svg.as_bytes())?;
+    for file in hevco::export::pareto_folder(&recorded, &result)? {
+        staging.write(file.name, &file.bytes)?;
+    }
     let dir = staging.commit()?;
     let mut text = format!(
         "Pareto front: {} non-dominated designs (ε-dominance, ε = {} L/100 km: each burns more than ε less than every cheaper one) from {} runs, {} simulations in {:.2} s\n",

@@ -9,7 +9,6 @@
 mod cycles;
 mod design_args;
 use design_args::in_range;
-mod figures;
 mod grid;
 
 use grid::{run_pareto, run_sweep, ParetoArgs, SweepArgs};
@@ -33,8 +32,7 @@ use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
 
 use hevco::config::{Config, Overrides};
-use hevco::report;
-use hevco::study::{DesignPoint, Study, StudyResult, StudyState};
+use hevco::study::{Study, StudyResult, StudyState};
 
 /// Co-design of parallel hybrid electric vehicles: simulate, optimize, sweep.
 #[derive(Debug, Parser)]

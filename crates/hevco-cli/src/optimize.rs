@@ -8,23 +8,10 @@ use acor::{Executor, Observer, Termination};
 
 use super::*;
 
-/// The files of `hevco optimize`'s results folder.
+/// The files of `hevco optimize`'s results folder (`hevco::export` lays it out).
 pub(crate) const OPTIMIZE: results::Spec = results::Spec {
     command: "optimize",
-    files: &[
-        "config.toml",
-        "result.json",
-        "tables.md",
-        "convergence.csv",
-        "inner_convergence.csv",
-        "history.csv",
-        "trace_before.csv",
-        "trace_after.csv",
-        "figure10_power_soc_crate.svg",
-        "figure11_fuel_cost.svg",
-        "convergence.svg",
-        "report.html",
-    ],
+    files: hevco::export::STUDY_FILES,
 };
 
 #[derive(Debug, Args)]
@@ -136,13 +123,12 @@ pub(crate) fn run_optimize(a: OptimizeArgs) -> Result<Outcome> {
     let mut result = pool.install(|| study.finish(&state, interrupted))?;
     result.elapsed_s += finishing.elapsed().as_secs_f64();
     bar.finish_and_clear();
-    write_study(&staging, &study, &recorded, &result)?;
+    let tables = write_study(&staging, &study, &recorded, &result)?;
     let dir = staging.commit()?;
-    let tables = study_tables(&study, &result, &config.bounds)?;
     if a.json {
         output::print(&format!(
             "{}\n",
-            serde_json::to_string_pretty(&result_json(&result)?)?
+            serde_json::to_string_pretty(&hevco::export::result_json(&result)?)?
         ))?;
     } else {
         output::print(&format!("{tables}\nresults written to {}/\n", dir.display()))?;
@@ -181,70 +167,18 @@ impl Observer<StudyState> for ProgressBar<'_> {
     }
 }
 
-/// tables.md: the paper's tables, and for ECMS the equivalence factor of the before and after designs
-/// (one more run of each: the study keeps no controller output).
-fn study_tables(study: &Study, result: &StudyResult, bounds: &hevco::config::Bounds) -> Result<String> {
-    let mut tables = report::tables_markdown(result, bounds);
-    if result.controller.ecms().is_some() {
-        let s_of = |p: &DesignPoint| -> Result<String> {
-            let run = hevco::simulate::simulate_design(study, p, false)?;
-            Ok(run
-                .report
-                .run
-                .controller
-                .ecms_s
-                .map_or("—".into(), |s| format!("{s:.4}")))
-        };
-        let line = format!(
-            "ECMS equivalence factor s (primary cycle): before {}, after {}.\n\n",
-            s_of(&result.before.design)?,
-            s_of(&result.after.design)?
-        );
-        if let Some(at) = tables.find("## Table 4") {
-            tables.insert_str(at, &line);
-        }
-    }
-    Ok(tables)
-}
-
-/// result.json: the study result without the bulky history (which goes to history.csv).
-fn result_json(result: &StudyResult) -> Result<serde_json::Value> {
-    let mut v = serde_json::to_value(result)?;
-    if let Some(obj) = v.as_object_mut() {
-        obj.remove("history");
-    }
-    Ok(v)
-}
-
 fn write_study(
     staging: &results::Staging,
     study: &Study,
     config: &Config,
     result: &StudyResult,
-) -> Result<()> {
-    staging.write("config.toml", config.to_toml_string().as_bytes())?;
-    staging.write(
-        "result.json",
-        serde_json::to_string_pretty(&result_json(result)?)?.as_bytes(),
-    )?;
-    let tables = study_tables(study, result, &config.bounds)?;
-    staging.write("tables.md", tables.as_bytes())?;
-    staging.write("convergence.csv", report::convergence_csv(result).as_bytes())?;
-    staging.write(
-        "inner_convergence.csv",
-        report::inner_convergence_csv(result).as_bytes(),
-    )?;
-    staging.write("history.csv", report::history_csv(result).as_bytes())?;
-    let trace_of = |p: &DesignPoint| -> Result<hevco_sim::sim::Trace> {
-        let (_, r) = study.simulate(p, true)?;
-        r.trace.context("the trace was not recorded")
-    };
-    let before = trace_of(&result.before.design)?;
-    let after = trace_of(&result.after.design)?;
-    for (name, trace) in [("trace_before.csv", &before), ("trace_after.csv", &after)] {
-        let mut buf = Vec::new();
-        trace.write_csv(&mut buf).context("formatting a trace")?;
-        staging.write(name, &buf)?;
+) -> Result<String> {
+    let mut tables = String::new();
+    for file in hevco::export::study_folder(study, config, result)? {
+        staging.write(file.name, &file.bytes)?;
+        if file.name == "tables.md" {
+            tables = String::from_utf8_lossy(&file.bytes).into_owned();
+        }
     }
-    figures::write_study_figures(staging, config, result, &before, &after, &tables)
+    Ok(tables)
 }
