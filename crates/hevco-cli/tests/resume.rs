@@ -159,33 +159,7 @@ fn resume_finds_the_configs_relative_maps_from_another_folder() {
         ),
     )
     .unwrap();
-    let first = common::hevco(
-        tmp.path(),
-        &[
-            "optimize",
-            "-q",
-            "--config",
-            "sub/study.toml",
-            "--checkpoint",
-            "ck",
-            "--out",
-            "first",
-        ],
-    );
-    assert!(
-        first.status.success(),
-        "{}",
-        String::from_utf8_lossy(&first.stderr)
-    );
-    let resumed = common::hevco(
-        &other,
-        &["optimize", "-q", "--resume", "../ck", "--out", "../resumed"],
-    );
-    assert!(
-        resumed.status.success(),
-        "{}",
-        String::from_utf8_lossy(&resumed.stderr)
-    );
+    run_then_resume_from(tmp.path(), &other);
     assert_eq!(
         result_without_timing(&tmp.path().join("resumed/result.json")),
         result_without_timing(&tmp.path().join("first/result.json"))
@@ -216,33 +190,7 @@ fn resume_finds_the_configs_relative_cycles_from_another_folder() {
         ),
     )
     .unwrap();
-    let first = common::hevco(
-        tmp.path(),
-        &[
-            "optimize",
-            "-q",
-            "--config",
-            "sub/study.toml",
-            "--checkpoint",
-            "ck",
-            "--out",
-            "first",
-        ],
-    );
-    assert!(
-        first.status.success(),
-        "{}",
-        String::from_utf8_lossy(&first.stderr)
-    );
-    let resumed = common::hevco(
-        &other,
-        &["optimize", "-q", "--resume", "../ck", "--out", "../resumed"],
-    );
-    assert!(
-        resumed.status.success(),
-        "{}",
-        String::from_utf8_lossy(&resumed.stderr)
-    );
+    run_then_resume_from(tmp.path(), &other);
     let (first_dir, resumed_dir) = (tmp.path().join("first"), tmp.path().join("resumed"));
     let result = result_without_timing(&resumed_dir.join("result.json"));
     assert_eq!(result, result_without_timing(&first_dir.join("result.json")));
@@ -325,4 +273,36 @@ fn a_checkpoint_with_the_cycles_as_written_resumes_from_the_configs_folder() {
     let result = result_without_timing(&sub.join("resumed/result.json"));
     assert_eq!(result, result_without_timing(&sub.join("first/result.json")));
     assert_eq!(result["after"]["per_cycle"][0]["cycle"], "cycles/hw.csv");
+}
+
+/// `hevco optimize --config sub/study.toml` from `root` with a checkpoint (`root/ck`, results in
+/// `root/first`), then `--resume ../ck` from `other` (results in `root/resumed`); both must succeed.
+fn run_then_resume_from(root: &Path, other: &Path) {
+    let first = common::hevco(
+        root,
+        &[
+            "optimize",
+            "-q",
+            "--config",
+            "sub/study.toml",
+            "--checkpoint",
+            "ck",
+            "--out",
+            "first",
+        ],
+    );
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let resumed = common::hevco(
+        other,
+        &["optimize", "-q", "--resume", "../ck", "--out", "../resumed"],
+    );
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
 }
