@@ -295,7 +295,6 @@ impl Study {
         let (vehicle, mix) = self.simulate_mix(point)?;
         let cost = powertrain_cost(&vehicle, &self.config.cost);
         let perf = self.performance(&vehicle);
-        let perf_ok = self.performance_violations(&perf).is_empty();
         let per_cycle: Vec<CycleOutcome> = self
             .cycles
             .iter()
@@ -308,7 +307,6 @@ impl Study {
                 constraints: ConstraintFlags::from(&s.constraints),
             })
             .collect();
-        let all_cycles_ok = mix.summaries.iter().all(|s| s.constraints.all_ok());
         let mut flags = ConstraintFlags::from(&mix.summaries[0].constraints);
         for s in &mix.summaries[1..] {
             let f = ConstraintFlags::from(&s.constraints);
@@ -324,11 +322,15 @@ impl Study {
             cost_eur: cost.total,
             cost_breakdown_eur: cost,
             constraints: flags,
-            all_ok: all_cycles_ok && perf_ok,
-            objective: self.outer_objective(cost.total, &mix, &perf),
+            all_ok: self.feasible(&mix, Some(&perf)),
+            objective: self.outer_objective(cost.total, &mix, Some(&perf)),
             mass_kg: vehicle.config.body.mass_kg,
             performance: perf,
-            performance_ok: self.config.performance.enabled.then_some(perf_ok),
+            performance_ok: self
+                .config
+                .performance
+                .enabled
+                .then(|| self.performance_violations(&perf).is_empty()),
             performance_required: self.config.performance.enabled,
             per_cycle,
             summary: mix.summaries[0].clone(),
@@ -392,29 +394,15 @@ impl Study {
     /// required (they then enter neither the objective nor the feasibility, and cost about 5 % of a
     /// default study's time: `perf record` of `hevco optimize`).
     fn score(&self, point: &DesignPoint) -> Result<([f64; 4], bool), SimError> {
-        if self.config.performance.enabled {
-            let o = self.outcome(point)?;
-            return Ok((
-                [
-                    o.fuel_l_per_100km,
-                    o.fuel_l_per_100km_corrected,
-                    o.cost_eur,
-                    o.objective,
-                ],
-                o.all_ok,
-            ));
-        }
         let (vehicle, mix) = self.simulate_mix(point)?;
         let cost = powertrain_cost(&vehicle, &self.config.cost).total;
-        let unused = Performance {
-            accel_0_100_s: None,
-            top_speed_ice_kmh: f64::NAN,
-            top_speed_hybrid_kmh: f64::NAN,
-            gradeability_pct: f64::NAN,
-            gradeability_speed_kmh: f64::NAN,
-        };
-        let objective = self.outer_objective(cost, &mix, &unused);
-        let feasible = mix.summaries.iter().all(|s| s.constraints.all_ok());
+        let perf = self
+            .config
+            .performance
+            .enabled
+            .then(|| self.performance(&vehicle));
+        let objective = self.outer_objective(cost, &mix, perf.as_ref());
+        let feasible = self.feasible(&mix, perf.as_ref());
         Ok((
             [
                 mix.fuel_l_per_100km,
@@ -424,6 +412,13 @@ impl Study {
             ],
             feasible,
         ))
+    }
+
+    /// Every cycle's constraints met, and the performance requirements when `perf` is given (`None`:
+    /// not required).
+    fn feasible(&self, mix: &MixRun, perf: Option<&Performance>) -> bool {
+        mix.summaries.iter().all(|s| s.constraints.all_ok())
+            && perf.is_none_or(|p| self.performance_violations(p).is_empty())
     }
 
     /// Evaluates the outer candidates `ants` (indices `first`, `first + 1`, …) in parallel; sizes that

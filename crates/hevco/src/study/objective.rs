@@ -134,8 +134,9 @@ impl Study {
     }
 
     /// Outer objective J: cost [+ lifetime fuel cost | fuel] + penalties of every cycle, of the
-    /// performance requirements and of the fuel cap.
-    pub fn outer_objective(&self, cost_eur: f64, mix: &MixRun, perf: &Performance) -> f64 {
+    /// performance requirements and of the fuel cap. `perf` may be `None` when the requirements are
+    /// off (`[performance] enabled = false`): they then add nothing whatever the figures.
+    pub fn outer_objective(&self, cost_eur: f64, mix: &MixRun, perf: Option<&Performance>) -> f64 {
         let o = &self.config.objective;
         let mut violations: Vec<f64> = mix
             .summaries
@@ -143,7 +144,9 @@ impl Study {
             .flat_map(|s| self.violations(s))
             .flatten()
             .collect();
-        violations.extend(self.performance_violations(perf).iter().map(|(_, v)| *v));
+        if let Some(perf) = perf {
+            violations.extend(self.performance_violations(perf).iter().map(|(_, v)| *v));
+        }
         if let Some(cap) = o.fuel_cap_l_per_100km {
             if mix.fuel_l_per_100km > cap {
                 violations.push((mix.fuel_l_per_100km - cap) / cap * 10.0);
