@@ -286,7 +286,8 @@ impl ControlStart {
 impl Default for ControlConfig {
     fn default() -> Self {
         Self {
-            // Every parameter but the pure-electric speed (offered, not tuned by default).
+            // Every parameter but the pure-electric speed and the braking-charge speed (offered, not
+            // tuned by default).
             tune: ControlParam::ALL
                 .into_iter()
                 .filter(|p| !matches!(p, ControlParam::EvSpeedMS | ControlParam::BrakeChargeSpeedMS))

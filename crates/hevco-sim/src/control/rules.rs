@@ -19,7 +19,8 @@
 //! limits, and under `bms` also the charging C-rate limit):
 //! 1. *Standstill*: the vehicle does not move; everything is off (start-stop, no idle fuel).
 //! 2. Traction (`P_dem > 0`). The engine is wanted when `P_cmd ≥ P_on` (it then stays on until
-//!    `P_cmd < engine_off_ratio · P_on`, default ½: hysteresis), or at low SoC, or when the motor alone cannot meet the demand.
+//!    `P_cmd < engine_off_ratio · P_on`, default ½: hysteresis), or at low SoC, or when the motor
+//!    alone cannot meet the demand.
 //!    `P_on = engine_on_fraction · P_ice,rated`.
 //!    Below `ev_speed_m_s` (mean speed of the step) the command alone does not start it.
 //!    * engine not wanted → **pure electric**: `P_em = P_dem`;
@@ -40,9 +41,9 @@
 //!    raises the SoC and the polarisation voltage `V_cp` (charging direction) before the braking peak of
 //!    a deceleration from high speed, so the cell's terminal voltage is higher and its current lower for
 //!    the same braking power; dynamic programming does the same at the NEDC's last braking (README,
-//!    "Controller co-design"). The paper's rules have `brake_charge_fraction = 0` (off). Otherwise **regenerative braking**: the
-//!    motor absorbs what it and the pack can (`P_em = max(P_dem, P_em,min)`); the friction brakes take
-//!    the rest. Under `paper` the pack's charging limit is its voltage limit only, so the charging C-rate
+//!    "Controller co-design"). The paper's rules have `brake_charge_fraction = 0` (off).
+//!    Otherwise **regenerative braking**: the motor absorbs what it and the pack can
+//!    (`P_em = max(P_dem, P_em,min)`); the friction brakes take the rest. Under `paper` the pack's charging limit is its voltage limit only, so the charging C-rate
 //!    follows the braking power and eq. 23 can bind on the design.
 //! 4. When engine and motor together cannot deliver `P_dem`, they deliver their maximum and the step is
 //!    recorded as unmet (energy and count), never an error.
@@ -79,10 +80,11 @@ impl RulePolicy {
         let cell = vehicle.pack.cell();
         let n_cells = vehicle.pack.n_cells() as f64;
         let nrg_pack_j = n_cells * cell.nominal_energy_wh() * 3600.0;
+        let pwr_on_w = ems.engine_on_fraction * vehicle.engine.rated_power_w();
         Self {
             ems: *ems,
-            pwr_on_w: ems.engine_on_fraction * vehicle.engine.rated_power_w(),
-            pwr_off_w: ems.engine_off_ratio * (ems.engine_on_fraction * vehicle.engine.rated_power_w()),
+            pwr_on_w,
+            pwr_off_w: ems.engine_off_ratio * pwr_on_w,
             pwr_brake_chg_w: ems.brake_charge_fraction * vehicle.engine.rated_power_w(),
             soc_gain_w: nrg_pack_j / ems.soc_feedback_time_s,
             filt_w: 0.0,
