@@ -32,7 +32,7 @@ use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
 
 use hevco::config::{Config, Overrides};
-use hevco::study::{Study, StudyResult, StudyState};
+use hevco::study::{Study, StudyState};
 
 /// Co-design of parallel hybrid electric vehicles: simulate, optimize, sweep.
 #[derive(Debug, Parser)]

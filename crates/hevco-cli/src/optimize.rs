@@ -123,15 +123,26 @@ pub(crate) fn run_optimize(a: OptimizeArgs) -> Result<Outcome> {
     let mut result = pool.install(|| study.finish(&state, interrupted))?;
     result.elapsed_s += finishing.elapsed().as_secs_f64();
     bar.finish_and_clear();
-    let tables = write_study(&staging, &study, &recorded, &result)?;
+    let files = hevco::export::study_folder(&study, &recorded, &result)?;
+    for file in &files {
+        staging.write(file.name, &file.bytes)?;
+    }
     let dir = staging.commit()?;
+    // stdout shows the folder's own result.json or tables.md.
+    let shown = |name: &str| {
+        files
+            .iter()
+            .find(|f| f.name == name)
+            .map_or_else(String::new, |f| String::from_utf8_lossy(&f.bytes).into_owned())
+    };
     if a.json {
-        output::print(&format!(
-            "{}\n",
-            serde_json::to_string_pretty(&hevco::export::result_json(&result)?)?
-        ))?;
+        output::print(&format!("{}\n", shown("result.json")))?;
     } else {
-        output::print(&format!("{tables}\nresults written to {}/\n", dir.display()))?;
+        output::print(&format!(
+            "{}\nresults written to {}/\n",
+            shown("tables.md"),
+            dir.display()
+        ))?;
     }
     if result.interrupted {
         output::eprint("interrupted: the results folder holds the best design found so far\n");
@@ -165,20 +176,4 @@ impl Observer<StudyState> for ProgressBar<'_> {
         }
         Ok(ControlFlow::Continue(()))
     }
-}
-
-fn write_study(
-    staging: &results::Staging,
-    study: &Study,
-    config: &Config,
-    result: &StudyResult,
-) -> Result<String> {
-    let mut tables = String::new();
-    for file in hevco::export::study_folder(study, config, result)? {
-        staging.write(file.name, &file.bytes)?;
-        if file.name == "tables.md" {
-            tables = String::from_utf8_lossy(&file.bytes).into_owned();
-        }
-    }
-    Ok(tables)
 }

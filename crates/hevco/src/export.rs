@@ -49,8 +49,8 @@ pub enum ExportError {
     },
 }
 
-fn failed(what: &'static str) -> impl FnOnce(&dyn std::fmt::Display) -> ExportError {
-    move |e| ExportError::Format {
+fn failed(what: &'static str, e: impl std::fmt::Display) -> ExportError {
+    ExportError::Format {
         what,
         message: e.to_string(),
     }
@@ -80,7 +80,7 @@ pub const PARETO_FILES: &[&str] = &["config.toml", "pareto.csv", "pareto.json", 
 
 /// tables.md: the paper's tables, and for ECMS the equivalence factor of the before and after designs
 /// (one more run of each: the study keeps no controller output).
-pub fn study_tables(study: &Study, result: &StudyResult, config: &Config) -> Result<String, ExportError> {
+fn study_tables(study: &Study, result: &StudyResult, config: &Config) -> Result<String, ExportError> {
     let mut tables = report::tables_markdown(result, &config.bounds);
     if result.controller.ecms().is_some() {
         let s_of = |p: &DesignPoint| -> Result<String, ExportError> {
@@ -105,8 +105,8 @@ pub fn study_tables(study: &Study, result: &StudyResult, config: &Config) -> Res
 }
 
 /// result.json: the study result without the bulky history (which goes to history.csv).
-pub fn result_json(result: &StudyResult) -> Result<serde_json::Value, ExportError> {
-    let mut v = serde_json::to_value(result).map_err(|e| failed("serialising result.json")(&e))?;
+fn result_json(result: &StudyResult) -> Result<serde_json::Value, ExportError> {
+    let mut v = serde_json::to_value(result).map_err(|e| failed("serialising result.json", e))?;
     if let Some(obj) = v.as_object_mut() {
         obj.remove("history");
     }
@@ -122,7 +122,7 @@ pub fn study_folder(
     result: &StudyResult,
 ) -> Result<Vec<Artefact>, ExportError> {
     let json = serde_json::to_string_pretty(&result_json(result)?)
-        .map_err(|e| failed("serialising result.json")(&e))?;
+        .map_err(|e| failed("serialising result.json", e))?;
     let tables = study_tables(study, result, config)?;
     let trace_of = |p: &DesignPoint| -> Result<Trace, ExportError> {
         let (_, r) = study.simulate(p, true)?;
@@ -137,13 +137,13 @@ pub fn study_folder(
         let mut buf = Vec::new();
         trace
             .write_csv(&mut buf)
-            .map_err(|e| failed("formatting a trace")(&e))?;
+            .map_err(|e| failed("formatting a trace", e))?;
         Ok(buf)
     };
     let fig10 = figure10_svg(&before, &after, &config.ems, &config.constraints)
-        .map_err(|e| failed("drawing Figure 10")(&e))?;
-    let fig11 = figure11_svg(result).map_err(|e| failed("drawing Figure 11")(&e))?;
-    let conv = convergence_svg(result).map_err(|e| failed("drawing the convergence plot")(&e))?;
+        .map_err(|e| failed("drawing Figure 10", e))?;
+    let fig11 = figure11_svg(result).map_err(|e| failed("drawing Figure 11", e))?;
+    let conv = convergence_svg(result).map_err(|e| failed("drawing the convergence plot", e))?;
     let page = crate::html::report_html(
         result,
         &tables,
@@ -186,8 +186,8 @@ pub fn study_folder(
 
 /// Every file of a sweep's folder ([`SWEEP_FILES`]).
 pub fn sweep_folder(config: &Config, points: &[SweepPoint]) -> Result<Vec<Artefact>, ExportError> {
-    let cost = contour_svg(points, Metric::Cost).map_err(|e| failed("drawing the cost map")(&e))?;
-    let fuel = contour_svg(points, Metric::Fuel).map_err(|e| failed("drawing the fuel map")(&e))?;
+    let cost = contour_svg(points, Metric::Cost).map_err(|e| failed("drawing the cost map", e))?;
+    let fuel = contour_svg(points, Metric::Fuel).map_err(|e| failed("drawing the fuel map", e))?;
     Ok(vec![
         Artefact::text("config.toml", config.to_toml_string()),
         Artefact::text("sweep.csv", sweep_csv(points)),
@@ -198,8 +198,8 @@ pub fn sweep_folder(config: &Config, points: &[SweepPoint]) -> Result<Vec<Artefa
 
 /// Every file of a Pareto run's folder ([`PARETO_FILES`]).
 pub fn pareto_folder(config: &Config, result: &ParetoResult) -> Result<Vec<Artefact>, ExportError> {
-    let json = serde_json::to_string_pretty(result).map_err(|e| failed("serialising pareto.json")(&e))?;
-    let svg = pareto_svg(result).map_err(|e| failed("drawing the Pareto front")(&e))?;
+    let json = serde_json::to_string_pretty(result).map_err(|e| failed("serialising pareto.json", e))?;
+    let svg = pareto_svg(result).map_err(|e| failed("drawing the Pareto front", e))?;
     Ok(vec![
         Artefact::text("config.toml", config.to_toml_string()),
         Artefact::text("pareto.csv", pareto_csv(result)),
