@@ -52,7 +52,11 @@ pub fn cycle(spec: &str) -> Result<DriveCycle> {
         anyhow::bail!("{spec}: no such built-in cycle or cycle file; allowed: a built-in cycle ({names}; see `hevco cycles`) or the path of a CSV file (time_s, speed_mps or speed_kmh, optional grade_pct)");
     }
     let text = read_text(path, "cycle file")?;
-    Ok(DriveCycle::from_csv_reader(text.as_bytes(), spec)?)
+    let read = DriveCycle::read_csv(text.as_bytes(), spec)?;
+    for note in &read.notes {
+        crate::output::eprint(&format!("{note}\n"));
+    }
+    Ok(read.cycle)
 }
 
 /// The cycles of a study as (spec, weight): `--cycle` specs (`SPEC[@WEIGHT]`) if any, else the
@@ -63,14 +67,20 @@ pub fn cycle_specs(
     config_path: Option<&Path>,
 ) -> Result<Vec<(String, f64)>> {
     if !specs.is_empty() {
-        return specs
+        let weighted = specs
             .iter()
             .map(|spec| {
                 let (path, weight) = hevco::config::args::split_cycle_weight(spec)
                     .map_err(|e| anyhow::anyhow!("--cycle {spec}: {e}"))?;
+                if !cycles::is_builtin(path) && !Path::new(path).exists() {
+                    cycle(path)?; // the unknown name's message comes before the weights'
+                }
                 Ok((path.to_string(), weight.unwrap_or(1.0)))
             })
-            .collect();
+            .collect::<Result<Vec<_>>>()?;
+        let weights: Vec<(&str, f64)> = weighted.iter().map(|(p, w)| (p.as_str(), *w)).collect();
+        hevco::config::args::check_mix_weights("--cycle", &weights)?;
+        return Ok(weighted);
     }
     if config.cycles.is_empty() {
         return Ok(vec![("nedc".to_string(), 1.0)]);

@@ -117,7 +117,8 @@ fn apply_controller_flags(a: &SimulateArgs, config: &mut Config) -> Result<()> {
 /// `simulate`'s cycles: the `--cycle` names or files (one result each; a `@WEIGHT` is refused: weights
 /// are for studies), else the configuration's `[[cycles]]` (their weights give the weighted fuel, as in
 /// the study), else the NEDC.
-fn simulate_cycles(common: &CommonArgs, config: &Config) -> Result<Vec<(hevco_sim::cycle::DriveCycle, f64)>> {
+/// Refuses a weight on a `--cycle` of `simulate` (weights are for studies).
+fn refuse_weights(common: &CommonArgs) -> Result<()> {
     for spec in &common.cycle {
         if let Some((name, w)) = spec.rsplit_once('@') {
             if !Path::new(spec).exists() {
@@ -127,6 +128,11 @@ fn simulate_cycles(common: &CommonArgs, config: &Config) -> Result<Vec<(hevco_si
             }
         }
     }
+    Ok(())
+}
+
+fn simulate_cycles(common: &CommonArgs, config: &Config) -> Result<Vec<(hevco_sim::cycle::DriveCycle, f64)>> {
+    refuse_weights(common)?;
     inputs::cycles(&common.cycle, config, common.config.as_deref())
 }
 
@@ -160,6 +166,7 @@ pub fn run(a: SimulateArgs) -> Result<Outcome> {
         None => {
             let mut config = a.common.load_config()?;
             apply_controller_flags(&a, &mut config)?;
+            refuse_weights(&a.common)?;
             let files = input_files(&a.common, &config)?;
             let cycles = simulate_cycles(&a.common, &config)?;
             let (engine, motor) = maps(&a.common, &config)?;

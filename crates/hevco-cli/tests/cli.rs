@@ -485,14 +485,14 @@ fn bad_cases() -> Vec<Bad> {
             &["line 1", "no speed column", "speed_mps", "speed_kmh"],
         ),
         bad_cycle(
-            "unknown column",
-            "time_s,speed_mps,velocity\n0,0,0\n1,1,1\n",
-            &["line 1", "column 3", "velocity", "speed_mps"],
+            "km/h under a m/s header",
+            "time_s,speed_mps\n0,0\n1,120\n",
+            &["line 3", "speed_mps", "120 m/s", "name the column speed_kmh"],
         ),
         bad_cycle(
             "mistyped column",
             "time_s,sped_mps\n0,0\n1,1\n",
-            &["line 1", "sped_mps", "speed_mps"],
+            &["line 1", "no speed column", "ignored: `sped_mps`", "speed_mps"],
         ),
         bad_cycle(
             "duplicate speed column",
@@ -547,12 +547,12 @@ fn bad_cases() -> Vec<Bad> {
         bad_cycle(
             "10 000 km/h",
             "time_s,speed_kmh\n0,0\n1,10000\n",
-            &["line 3", "speed_kmh", "10000", "500 km/h"],
+            &["line 3", "speed_kmh", "10000", "250 km/h"],
         ),
         bad_cycle(
             "absurd speed in exponent form",
             "time_s,speed_mps\n0,0\n1,1e300\n",
-            &["line 3", "speed_mps", "1e300 m/s", "500 km/h"],
+            &["line 3", "speed_mps", "1e300 m/s", "250 km/h"],
         ),
         bad_cycle(
             "a huge time",
@@ -567,7 +567,7 @@ fn bad_cases() -> Vec<Bad> {
         bad_cycle(
             "a step of over an hour",
             "time_s,speed_mps\n0,0\n5000,0\n",
-            &["line 3", "time_s", "5000 after 0", "at most 3600 s"],
+            &["line 3", "time_s", "5000 after 0", "at most 10 s"],
         ),
         bad_cycle(
             "grade 80 %",

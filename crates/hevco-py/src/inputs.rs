@@ -30,6 +30,9 @@ pub enum ConfigSource {
 pub enum CycleArg {
     /// Samples: name, time s, speed m/s, grade (fraction), weight.
     Samples(String, Vec<f64>, Vec<f64>, Vec<f64>, f64),
+    /// Named columns (a dict or DataFrame; the names and units of a CSV file, `None` for a column that
+    /// is not numbers): name, columns, weight.
+    Columns(String, Vec<(String, Option<Vec<f64>>)>, f64),
     /// A built-in cycle's name or the path of a CSV file, with a weight (`None`: `SPEC@WEIGHT` or 1).
     Spec(String, Option<f64>),
 }
@@ -134,8 +137,8 @@ pub fn config(source: &ConfigSource) -> Result<Config, String> {
 }
 
 /// One cycle: a built-in one by name (`hevco_sim::cycles`, any case) or the path of a CSV file (the
-/// CLI's `--cycle` value).
-pub fn cycle_spec(spec: &str) -> Result<DriveCycle, String> {
+/// CLI's `--cycle` value); the reader's notes (columns ignored) are added to `notes`.
+pub fn cycle_spec(spec: &str, notes: &mut Vec<String>) -> Result<DriveCycle, String> {
     if let Some(cycle) = hevco_sim::cycles::builtin(spec) {
         return Ok(cycle);
     }
@@ -150,34 +153,63 @@ pub fn cycle_spec(spec: &str) -> Result<DriveCycle, String> {
         return Err(format!("{spec}: no such built-in cycle or cycle file; allowed: a built-in cycle ({names}; see `hevco cycles`) or the path of a CSV file (time_s, speed_mps or speed_kmh, optional grade_pct)"));
     }
     let text = read_text(path, "cycle file")?;
-    DriveCycle::from_csv_reader(text.as_bytes(), spec).map_err(|e| e.to_string())
+    let read = DriveCycle::read_csv(text.as_bytes(), spec).map_err(|e| e.to_string())?;
+    notes.extend(read.notes);
+    Ok(read.cycle)
 }
 
-fn cycle_arg(arg: CycleArg) -> Result<(DriveCycle, f64), String> {
+fn cycle_arg(arg: CycleArg, notes: &mut Vec<String>) -> Result<(DriveCycle, f64), String> {
     match arg {
         CycleArg::Samples(name, time_s, speed_mps, grade, weight) => {
             let cycle = DriveCycle::new(&name, time_s, speed_mps, grade).map_err(|e| e.to_string())?;
             Ok((cycle, weight))
         }
-        CycleArg::Spec(spec, Some(weight)) => Ok((cycle_spec(&spec)?, weight)),
+        CycleArg::Columns(name, columns, weight) => {
+            let read = DriveCycle::from_columns(&name, &columns).map_err(|e| e.to_string())?;
+            notes.extend(read.notes);
+            Ok((read.cycle, weight))
+        }
+        CycleArg::Spec(spec, Some(weight)) => Ok((cycle_spec(&spec, notes)?, weight)),
         CycleArg::Spec(spec, None) => {
             let (path, weight) =
                 hevco::config::args::split_cycle_weight(&spec).map_err(|e| format!("cycle {spec}: {e}"))?;
             let weight = weight.unwrap_or(1.0);
-            Ok((cycle_spec(path)?, weight))
+            Ok((cycle_spec(path, notes)?, weight))
         }
     }
 }
 
 /// The cycles of a study, as the CLI chooses them: the given ones if any, else the configuration's
-/// `[[cycles]]` (paths relative to the configuration file), else the NEDC.
+/// `[[cycles]]` (paths relative to the configuration file), else the NEDC; a mix's weights sum to 1 or
+/// are all omitted (as the CLI's `--cycle`). The readers' notes are added to `notes`.
 pub fn cycles(
     args: Vec<CycleArg>,
     config: &Config,
     config_path: Option<&str>,
+    notes: &mut Vec<String>,
 ) -> Result<Vec<(DriveCycle, f64)>, String> {
     if !args.is_empty() {
-        return args.into_iter().map(cycle_arg).collect();
+        let labels: Vec<String> = args
+            .iter()
+            .map(|arg| match arg {
+                CycleArg::Spec(spec, _) => spec
+                    .rsplit_once('@')
+                    .map_or(spec.as_str(), |(s, _)| s)
+                    .to_string(),
+                CycleArg::Samples(name, ..) | CycleArg::Columns(name, ..) => name.clone(),
+            })
+            .collect();
+        let cycles = args
+            .into_iter()
+            .map(|arg| cycle_arg(arg, notes))
+            .collect::<Result<Vec<_>, _>>()?;
+        let weights: Vec<(&str, f64)> = labels
+            .iter()
+            .zip(&cycles)
+            .map(|(l, (_, w))| (l.as_str(), *w))
+            .collect();
+        hevco::config::args::check_mix_weights("cycle", &weights).map_err(|e| e.to_string())?;
+        return Ok(cycles);
     }
     if config.cycles.is_empty() {
         return Ok(vec![(DriveCycle::nedc(), 1.0)]);
@@ -185,7 +217,7 @@ pub fn cycles(
     config
         .cycle_specs(config_path.map(Path::new).and_then(Path::parent))
         .into_iter()
-        .map(|(spec, weight)| Ok((cycle_spec(&spec)?, weight)))
+        .map(|(spec, weight)| Ok((cycle_spec(&spec, notes)?, weight)))
         .collect()
 }
 
@@ -195,6 +227,7 @@ pub fn simulate_cycles(
     args: Vec<CycleArg>,
     config: &Config,
     config_path: Option<&str>,
+    notes: &mut Vec<String>,
 ) -> Result<Vec<(DriveCycle, f64)>, String> {
     for arg in &args {
         let weighted = match arg {
@@ -203,7 +236,7 @@ pub fn simulate_cycles(
                 .rsplit_once('@')
                 .filter(|_| !Path::new(spec).exists())
                 .map(|(name, w)| (name.to_string(), w.to_string())),
-            CycleArg::Samples(..) => None,
+            CycleArg::Samples(..) | CycleArg::Columns(..) => None,
         };
         if let Some((name, w)) = weighted {
             return Err(format!(
@@ -211,7 +244,7 @@ pub fn simulate_cycles(
             ));
         }
     }
-    cycles(args, config, config_path)
+    cycles(args, config, config_path, notes)
 }
 
 /// Reads a map file into text (or `None` for the default map).

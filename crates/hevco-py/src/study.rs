@@ -97,7 +97,13 @@ impl Study {
             outer_n_ants,
             for_simulate,
         };
-        py.allow_threads(|| Self::from_portable_value(load::portable(args)?))
+        let (portable, notes) = py.allow_threads(|| load::portable(args))?;
+        for note in notes {
+            let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+            let text = std::ffi::CString::new(note).map_err(|e| value_error(e.to_string()))?;
+            PyErr::warn(py, category.as_any(), &text, 1)?;
+        }
+        py.allow_threads(|| Self::from_portable_value(portable))
     }
 
     /// Rebuilds a study from `portable()` (in another process or on another machine).

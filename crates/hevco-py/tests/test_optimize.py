@@ -193,8 +193,8 @@ def test_config_cycles_relative_to_the_config_file(cli, data, tmp_path):
 
     shutil.copy(data / "cycles" / "hwfet.csv", tmp_path / "hwfet.csv")
     config = tmp_path / "mix.toml"
-    config.write_text(small_config_text() + '[[cycles]]\npath = "hwfet.csv"\nweight = 1.0\n'
-                      '[[cycles]]\npath = "nedc"\nweight = 3.0\n')
+    config.write_text(small_config_text() + '[[cycles]]\npath = "hwfet.csv"\nweight = 0.25\n'
+                      '[[cycles]]\npath = "nedc"\nweight = 0.75\n')
     expected = cli.json("optimize", "--config", config, "--out", tmp_path / "o", "-q", "--json")
     assert without_elapsed(hevco.optimize(config)) == without_elapsed(expected)
 

@@ -38,7 +38,7 @@ fn quoted_header_with_line_break_gives_one_line() {
     let err = cycle_err("time_s,\"speed\nmps\"\n0,0\n1,1\n");
     assert_one_short_line(&err);
     assert!(
-        err.starts_with("fuzz.csv, line 1, column 2: got unknown column `speed\\nmps`"),
+        err.starts_with("fuzz.csv, line 1: got no speed column (ignored: `speed\\nmps` (column 2))"),
         "{err}"
     );
 }

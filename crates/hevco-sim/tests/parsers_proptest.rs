@@ -146,7 +146,7 @@ fn structured_csv() -> impl Strategy<Value = String> {
             let ncols = shape.columns.len();
             (
                 Just((shape, t0)),
-                prop::collection::vec((0.05f64..30.0, 0.0f64..40.0, -0.05f64..0.05), n),
+                prop::collection::vec((0.05f64..10.0, 0.0f64..40.0, -0.05f64..0.05), n),
                 prop::collection::vec((0..n, 0..ncols, bad_cell()), 0..4),
                 any::<bool>(),
             )

@@ -164,7 +164,8 @@ impl SafetyMargins {
 pub struct CycleEntry {
     /// A built-in cycle (`nedc`, `udds`, …; any case) or a CSV file (relative to the configuration file).
     pub path: String,
-    /// Share of the distance driven on this cycle (weights are normalised).
+    /// Share of the distance driven on this cycle: the weights of a mix sum to 1, or are all
+    /// omitted (1 each: equal shares).
     #[serde(default = "one")]
     pub weight: f64,
 }
@@ -568,6 +569,8 @@ impl Config {
                 ));
             }
         }
+        let weights: Vec<(&str, f64)> = self.cycles.iter().map(|c| (c.path.as_str(), c.weight)).collect();
+        args::check_mix_weights("cycles.weight", &weights)?;
         Ok(())
     }
 

@@ -57,11 +57,13 @@ PathLike = Union[str, "os.PathLike[str]"]
 #: A configuration: ``None`` (the paper's defaults), a TOML file path, TOML text, or a dict shaped
 #: like the TOML file (``{"seed": 3, "outer": {"max_evaluations": 100}}``).
 ConfigLike = Union[None, PathLike, str, Mapping[str, Any]]
-#: A drive cycle: ``"nedc"``, a CSV path (``"udds.csv@2"`` gives it weight 2 in a mix),
+#: A drive cycle: ``"nedc"``, a CSV path (``"udds.csv@0.4"`` gives it weight 0.4 in a mix),
 #: ``(time_s, speed_mps)`` or ``(time_s, speed_mps, grade)`` arrays (grade as a fraction), or a
-#: mapping / DataFrame with columns ``time_s`` and ``speed_mps`` (or ``speed_kmh``) and optionally
-#: ``grade`` (fraction) or ``grade_pct``; ``(cycle, weight)``; or a list of these (a weighted mix,
-#: weights are shares of distance). ``None``: the config's ``[[cycles]]``, else the NEDC.
+#: mapping / DataFrame with the columns a CSV file takes (``time_s`` or ``time_ms``; ``speed_mps``,
+#: ``speed_kmh`` or ``speed_mph``; optionally ``grade`` (fraction) or ``grade_pct``; other columns are
+#: ignored with a warning); ``(cycle, weight)``; or a list of these (a weighted mix: weights are
+#: shares of distance that sum to 1, or all omitted). ``None``: the config's ``[[cycles]]``, else the
+#: NEDC.
 CycleLike = Any
 #: A grid range: ``"start:stop:step"``, one number, or a ``(start, stop, step)`` tuple.
 RangeLike = Union[str, float, int, Sequence[float]]
@@ -90,31 +92,25 @@ def _floats(values: Any) -> list:
     return [float(v) for v in values]
 
 
+def _floats_or_none(values: Any) -> Optional[list]:
+    """The values as floats, or ``None`` when they are not all numbers (a ``road_type`` column)."""
+    try:
+        return _floats(values)
+    except (TypeError, ValueError):
+        return None
+
+
 def _samples(cycle: Any, cycle_name: str, weight: float) -> Optional[tuple]:
-    """``(name, time_s, speed_mps, grade, weight)`` of an array / mapping / DataFrame cycle."""
+    """``(name, time_s, speed_mps, grade, weight)`` of an array cycle, ``(name, [(column, values)],
+    weight)`` of a mapping / DataFrame cycle."""
     columns = None
     if hasattr(cycle, "columns") and hasattr(cycle, "__getitem__"):  # a pandas DataFrame
         columns = {str(c): cycle[c] for c in cycle.columns}
     elif isinstance(cycle, Mapping):
         columns = dict(cycle)
     if columns is not None:
-        if "time_s" not in columns or not ({"speed_mps", "speed_kmh"} & set(columns)):
-            raise ValueError(
-                f"cycle: columns {sorted(columns)}; allowed: time_s and speed_mps (or speed_kmh), "
-                "optional grade (fraction) or grade_pct"
-            )
-        time_s = _floats(columns["time_s"])
-        if "speed_mps" in columns:
-            speed = _floats(columns["speed_mps"])
-        else:
-            speed = [v / 3.6 for v in _floats(columns["speed_kmh"])]
-        if "grade" in columns:
-            grade = _floats(columns["grade"])
-        elif "grade_pct" in columns:
-            grade = [g * 0.01 for g in _floats(columns["grade_pct"])]
-        else:
-            grade = [0.0] * len(time_s)
-        return (cycle_name, time_s, speed, grade, float(weight))
+        # The columns go by name to the CSV reader's rules (units, columns ignored with a warning).
+        return (cycle_name, [(str(k), _floats_or_none(v)) for k, v in columns.items()], float(weight))
     if isinstance(cycle, (tuple, list)) and len(cycle) in (2, 3) and all(map(_numbers, cycle)):
         time_s = _floats(cycle[0])
         speed = _floats(cycle[1])

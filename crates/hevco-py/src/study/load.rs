@@ -28,8 +28,9 @@ pub(crate) struct StudyArgs {
     pub(crate) for_simulate: bool,
 }
 
-/// Reads and checks every input of `args` (see the module docs).
-pub(crate) fn portable(args: StudyArgs) -> PyResult<Portable> {
+/// Reads and checks every input of `args` (see the module docs), with the notes to show the user
+/// (cycle columns ignored).
+pub(crate) fn portable(args: StudyArgs) -> PyResult<(Portable, Vec<String>)> {
     let config_path = args.config_path;
     let source = match (&config_path, args.config_text, args.config_json) {
         (Some(p), None, None) => ConfigSource::Path(p.clone()),
@@ -85,19 +86,22 @@ pub(crate) fn portable(args: StudyArgs) -> PyResult<Portable> {
         Ok((engine_text, motor_text))
     };
     // The CLI's order: `simulate` reads the maps, then its cycles; studies the cycles first.
+    let mut notes = Vec::new();
     let (cycles, (engine_text, motor_text)) = if args.for_simulate {
         let maps = maps()?;
-        let cycles =
-            inputs::simulate_cycles(args.cycles, &config, config_path.as_deref()).map_err(value_error)?;
+        let cycles = inputs::simulate_cycles(args.cycles, &config, config_path.as_deref(), &mut notes)
+            .map_err(value_error)?;
         (cycles, maps)
     } else {
-        let cycles = inputs::cycles(args.cycles, &config, config_path.as_deref()).map_err(value_error)?;
+        let cycles =
+            inputs::cycles(args.cycles, &config, config_path.as_deref(), &mut notes).map_err(value_error)?;
         (cycles, maps()?)
     };
-    Ok(Portable {
+    let portable = Portable {
         config,
         cycles: cycles.iter().map(|(c, w)| PortableCycle::new(c, *w)).collect(),
         engine_map: engine_text,
         motor_map: motor_text,
-    })
+    };
+    Ok((portable, notes))
 }

@@ -61,9 +61,56 @@ pub fn split_cycle_weight(spec: &str) -> Result<(&str, Option<f64>), String> {
     }
 }
 
+/// Checks the weights of a cycle mix (`--cycle nedc@0.6 --cycle udds@0.4`, Python's `cycle=[…]`,
+/// `[[cycles]] weight`): shares of distance, so they must sum to 1, or be all omitted (an omitted
+/// weight counts as 1; all 1 = equal shares). `location` names the flag, argument or key; `weights`
+/// are (cycle, weight) in the mix's order.
+pub fn check_mix_weights(location: &str, weights: &[(&str, f64)]) -> Result<(), hevco_sim::error::SimError> {
+    let total: f64 = weights.iter().map(|(_, w)| w).sum();
+    if weights.iter().all(|(_, w)| *w == 1.0) || (total - 1.0).abs() <= 1e-6 {
+        return Ok(());
+    }
+    let terms: Vec<String> = weights
+        .iter()
+        .map(|(name, w)| format!("{} ({name})", hevco_sim::error::fmt_num(*w)))
+        .collect();
+    Err(hevco_sim::error::SimError::invalid(
+        location,
+        format!(
+            "weights {} = {}",
+            terms.join(" + "),
+            hevco_sim::error::fmt_num(total)
+        ),
+        "weights (shares of distance) that sum to 1, or none given (equal shares; an omitted weight counts as 1)",
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn mix_weights_sum_to_one_or_are_all_omitted() {
+        assert!(check_mix_weights("--cycle", &[("nedc", 1.0)]).is_ok());
+        assert!(check_mix_weights("--cycle", &[("nedc", 1.0), ("udds", 1.0)]).is_ok());
+        assert!(check_mix_weights("--cycle", &[("nedc", 0.6), ("udds", 0.4)]).is_ok());
+        let err = check_mix_weights("--cycle", &[("nedc", 0.5), ("udds", 0.3)])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.starts_with("--cycle: got weights 0.5 (nedc) + 0.3 (udds) = 0.8; allowed: weights"),
+            "{err}"
+        );
+        // One given, one omitted (counted as 1): 1.5.
+        let err = check_mix_weights("cycle", &[("nedc", 0.5), ("udds", 1.0)])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("= 1.5") && err.contains("omitted weight counts as 1"),
+            "{err}"
+        );
+        assert!(check_mix_weights("cycle", &[("nedc", 0.5)]).is_err());
+    }
 
     #[test]
     fn ranges_and_weights() {
