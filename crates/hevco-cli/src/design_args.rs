@@ -38,15 +38,18 @@ pub(crate) struct DesignFlags {
 }
 
 impl DesignFlags {
-    /// The design of the flags, checked against [`Design`]'s ranges.
+    /// The design of the flags, checked by the library ([`Config::design_given`]: [`Design`]'s ranges,
+    /// the 48 V pack), its messages naming the flags.
     pub(crate) fn design(&self, config: &Config) -> Result<Design> {
-        let d = &config.design;
-        let (p_lo, p_hi) = Design::POWER_KW_RANGE;
-        let (e_lo, e_hi) = Design::ENERGY_KWH_RANGE;
-        Ok(Design {
-            ice_kw: in_range("ice-kw", self.ice_kw, d.ice_kw, p_lo, p_hi, "kW")?,
-            em_kw: in_range("em-kw", self.em_kw, d.em_kw, p_lo, p_hi, "kW")?,
-            batt_kwh: in_range("batt-kwh", self.batt_kwh, d.batt_kwh, e_lo, e_hi, "kWh")?,
-        })
+        config
+            .design_given(self.ice_kw, self.batt_kwh, self.em_kw)
+            .map_err(|e| {
+                let flags = ["--ice-kw", "--batt-kwh", "--em-kw"];
+                anyhow::anyhow!(hevco::config::args::renamed(
+                    e,
+                    &hevco::config::DESIGN_KEYS,
+                    &flags
+                ))
+            })
     }
 }

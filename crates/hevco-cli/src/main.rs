@@ -129,7 +129,7 @@ struct CommonArgs {
     config: Option<PathBuf>,
     /// Drive cycle: a built-in one (nedc, udds, hwfet, us06, ftp75, wltc3b; any case; `hevco cycles`)
     /// or a CSV file. `optimize`, `sweep` and `pareto` take several (`--cycle nedc@0.6 --cycle udds@0.4`:
-    /// `@` gives the share of distance) and also read `[[cycles]]` from the config; the command line wins.
+    /// `@` gives the share of distance; the shares sum to 1, or give none for equal shares) and also read `[[cycles]]` from the config; the command line wins.
     #[arg(long, value_name = "NAME|FILE[@WEIGHT]")]
     cycle: Vec<String>,
     /// Formulation of the problem (overrides the config's `[ems] formulation`): `paper` (default:

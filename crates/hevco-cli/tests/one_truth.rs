@@ -327,7 +327,12 @@ fn cycle_csvs_with_common_unit_spellings_are_read() {
     std::fs::write(dir.path().join("e.csv"), "time_s,speed_furlongs\n0,0\n1,1\n").unwrap();
     refused(
         &hevco(dir.path(), &["simulate", "--cycle", "e.csv"]),
-        &["e.csv, line 1, column 2", "speed_furlongs", "mph"],
+        &[
+            "e.csv, line 1",
+            "no speed column",
+            "`speed_furlongs` (column 2)",
+            "mph",
+        ],
     );
 }
 

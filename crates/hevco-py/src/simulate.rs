@@ -83,20 +83,17 @@ pub(crate) fn in_range(
     }
 }
 
-/// The sizes `ice_kw`, `batt_kwh`, `em_kw` (or the config's design) checked against [`Design`]'s
-/// ranges, as the CLI checks its flags.
+/// The sizes `ice_kw`, `batt_kwh`, `em_kw` (or the config's design) checked by the library
+/// ([`Config::design_given`]: [`Design`]'s ranges, the 48 V pack), as the CLI checks its flags; the
+/// messages name the arguments.
 pub(crate) fn design(
     ice_kw: Option<f64>,
     batt_kwh: Option<f64>,
     em_kw: Option<f64>,
     config: &Config,
 ) -> PyResult<Design> {
-    let d = &config.design;
-    let (p_lo, p_hi) = Design::POWER_KW_RANGE;
-    let (e_lo, e_hi) = Design::ENERGY_KWH_RANGE;
-    Ok(Design {
-        ice_kw: in_range("ice_kw", ice_kw, d.ice_kw, p_lo, p_hi, "kW")?,
-        em_kw: in_range("em_kw", em_kw, d.em_kw, p_lo, p_hi, "kW")?,
-        batt_kwh: in_range("batt_kwh", batt_kwh, d.batt_kwh, e_lo, e_hi, "kWh")?,
+    config.design_given(ice_kw, batt_kwh, em_kw).map_err(|e| {
+        let names = ["ice_kw", "batt_kwh", "em_kw"];
+        value_error(hevco::config::args::renamed(e, &hevco::config::DESIGN_KEYS, &names).to_string())
     })
 }

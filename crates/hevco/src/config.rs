@@ -64,7 +64,7 @@ mod pack;
 use crate::optimizer_config::{inner_section, outer_section};
 pub use crate::optimizer_config::{BoundsMode, OptimizerConfig};
 use hints::with_hint;
-pub use pack::{check_pack_cells, MIN_PACK_VOLTAGE_V};
+pub use pack::{check_pack_cells, DESIGN_KEYS, MIN_PACK_VOLTAGE_V};
 
 /// Default seed of a study.
 pub const DEFAULT_SEED: u64 = 1;
@@ -378,7 +378,6 @@ impl Config {
         // Bounds the file does not give follow its `[ems]` window.
         cfg.control.follow(&cfg.ems);
         cfg.validate().map_err(|e| e.within(source))?;
-        cfg.check_pack_voltages().map_err(|e| e.within(source))?;
         Ok(cfg)
     }
 
@@ -434,16 +433,7 @@ impl Config {
                 "a negative C-rate (charging is negative), e.g. -3",
             ));
         }
-        let d = &self.design;
-        for (key, v) in [
-            ("design.ice_kw", d.ice_kw),
-            ("design.batt_kwh", d.batt_kwh),
-            ("design.em_kw", d.em_kw),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(SimError::invalid(key, v, "a finite size > 0"));
-            }
-        }
+        self.design_given(None, None, None)?;
         let b = &self.bounds;
         for (key, [lo, hi]) in [
             ("bounds.ice_kw", b.ice_kw),
@@ -571,7 +561,8 @@ impl Config {
         }
         let weights: Vec<(&str, f64)> = self.cycles.iter().map(|c| (c.path.as_str(), c.weight)).collect();
         args::check_mix_weights("cycles.weight", &weights)?;
-        Ok(())
+        // The smallest pack the study may size (`[design]`'s is checked above).
+        self.check_pack_energy("bounds.batt_kwh (lower bound)", self.bounds.batt_kwh[0])
     }
 
     /// The effective configuration as TOML (written into every results folder).

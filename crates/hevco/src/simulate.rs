@@ -97,7 +97,7 @@ pub fn simulate_design(
 ) -> Result<DesignRun, SimError> {
     let config = study.config();
     let vehicle = study.vehicle(point.design())?;
-    check_pack_voltage(&vehicle, config.battery.nominal_voltage_v)?;
+    config.check_pack_energy(crate::config::DESIGN_KEYS[1], point.batt_kwh)?;
     let ems = study.ems_of(point.tau, &point.control);
     let options = SimOptions {
         record_trace,
@@ -159,22 +159,6 @@ pub fn simulate_design(
 }
 
 pub use crate::config::MIN_PACK_VOLTAGE_V;
-
-/// Refuses a pack whose nominal voltage (cells in series × the cell's nominal voltage) is below
-/// [`MIN_PACK_VOLTAGE_V`].
-pub fn check_pack_voltage(
-    vehicle: &hevco_sim::vehicle::Vehicle,
-    cell_nominal_v: f64,
-) -> Result<(), SimError> {
-    let n = vehicle.pack.n_cells();
-    crate::config::check_pack_cells(
-        "battery (batt_kwh)",
-        vehicle.design.batt_kwh,
-        n,
-        cell_nominal_v,
-        vehicle.pack.energy_kwh() / n as f64,
-    )
-}
 
 impl SimulateReport {
     /// A readable summary for the terminal: each cycle's run, the weighted fuel of a mix, then the

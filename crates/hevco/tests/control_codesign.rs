@@ -62,12 +62,14 @@ fn tuned_rules_are_within_five_percent_of_dp_on_four_cycles() {
 
 #[test]
 fn tau_alone_is_the_papers_inner_loop_bit_for_bit() {
-    // The default study of session 2 (τ alone, before the control vector existed).
-    let config = Config {
+    // The default study of session 2 (τ alone, before the control vector existed; the DC-DC sized to
+    // the pack, as until session 7).
+    let mut config = Config {
         control: ControlConfig::paper(),
         sequential_baseline: false,
         ..Config::default()
     };
+    config.cost.dcdc_sizing = hevco_sim::cost::DcdcSizing::Pack;
     let r = study(config, DriveCycle::nedc())
         .run(|_| ControlFlow::Continue(()))
         .unwrap();
@@ -83,26 +85,27 @@ fn default_study_keeps_the_cost_optimum_and_cuts_its_fuel_and_beats_the_sequenti
         .run(|_| ControlFlow::Continue(()))
         .unwrap();
     assert!(r.after.all_ok);
-    // Tuning more never loses a design τ alone keeps: the same cost optimum as the paper's loop
-    // (the C-rate edge of the battery, 7.24 kWh: the same 144 cells as 7.27), with less fuel (2.839
-    // against 3.193 L/100 km).
-    assert_eq!(r.after.cost_eur, 14833.884328661352);
+    // The C-rate edge of the battery (7.27 kWh, 144 cells, as 7.24 kWh under the pack-sized DC-DC of
+    // sessions 1–6, 14 833.88 €), with less fuel than τ alone (2.830 against 3.193 L/100 km). Sized to
+    // the motor, the converter costs 5 711 € of the 15 361 €.
+    assert_eq!(r.after.cost_eur, 15361.12469769903);
     assert!(
         r.after.fuel_l_per_100km < 0.9 * 3.1934484416546205,
         "{}",
         r.after.fuel_l_per_100km
     );
     // At that edge the rules meet −3 C at the last braking by charging while braking from high
-    // speed (`brake_charge_fraction`), as DP does: measured gap 4.75 % (9.79 % without that rule).
+    // speed (`brake_charge_fraction`), as DP does: measured gap 4.43 % (4.75 % under the pack-sized
+    // DC-DC; 9.79 % without that rule).
     let dp = r.dp_reference.unwrap();
     let gap = dp.gap_pct;
-    assert!(gap <= 5.0, "gap {gap:.2} % (measured 4.75 %)");
-    // The rules end lower in the charge band than the DP (−0.21 % against −0.15 %): at equal
-    // stored energy (charge-corrected fuel) the gap is 5.52 %.
+    assert!(gap <= 5.0, "gap {gap:.2} % (measured 4.43 %)");
+    // The rules end lower in the charge band than the DP: at equal stored energy (charge-corrected
+    // fuel) the gap is 4.98 % (5.52 % under the pack-sized DC-DC).
     assert!(dp.dp_hard_c_rate_limit);
     assert!(
         dp.gap_pct_corrected > gap && dp.gap_pct_corrected <= 5.6,
-        "charge-corrected gap {:.2} % (measured 5.52 %)",
+        "charge-corrected gap {:.2} % (measured 4.98 %)",
         dp.gap_pct_corrected
     );
     let c_rate = r.margins_after.iter().find(|m| m.id == "c_rate").unwrap();

@@ -323,11 +323,15 @@ fn a_cycle_mix_needs_what_its_hardest_cycle_needs_and_averages_fuel_by_distance(
         "mix {} € below its hardest cycle's {hardest} €",
         mix.after.cost_eur
     );
-    // The mix moved the optimum: it is not the NEDC's.
+    // The mix moved the optimum: it is not the NEDC's (measured 7.85 against 7.25 kWh, 15 482 against
+    // 15 361 €; the battery costs 200 €/kWh since the DC-DC is sized to the motor).
     assert!(
-        mix.after.cost_eur > alone_nedc.after.cost_eur * 1.01,
-        "mix {} € vs NEDC {} €",
+        mix.after.design.batt_kwh > alone_nedc.after.design.batt_kwh + 0.3
+            && mix.after.cost_eur > alone_nedc.after.cost_eur,
+        "mix {} / {} € vs NEDC {} / {} €",
+        sizes(&mix.after.design),
         mix.after.cost_eur,
+        sizes(&alone_nedc.after.design),
         alone_nedc.after.cost_eur
     );
     // Fuel: the distance-weighted mean (weights are shares of distance) of each cycle's own run.

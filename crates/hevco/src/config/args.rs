@@ -12,6 +12,26 @@ pub fn range_error(v: f64, lo: f64, hi: f64, unit: &str) -> Option<String> {
     })
 }
 
+/// `err` with its location, a library key of `keys`, renamed to the front-end's name for it in `names`
+/// (a CLI flag or a Python argument); other errors as they are.
+pub fn renamed(err: hevco_sim::error::SimError, keys: &[&str], names: &[&str]) -> hevco_sim::error::SimError {
+    match err {
+        hevco_sim::error::SimError::Invalid {
+            location,
+            value,
+            allowed,
+        } => hevco_sim::error::SimError::Invalid {
+            location: keys
+                .iter()
+                .position(|k| *k == location)
+                .map_or(location, |i| names[i].to_string()),
+            value,
+            allowed,
+        },
+        other => other,
+    }
+}
+
 /// A front-end's ECMS and DP values (`--ecms-s`, `--dp-soc-points`, `--dp-control-points`, or
 /// Python's `ecms_s`, `dp_soc_points`, `dp_control_points`: their `names`, in that order), each checked
 /// against its range and set in `controller`'s settings when it is their controller (the front-end

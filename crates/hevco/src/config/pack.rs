@@ -1,11 +1,16 @@
-//! The lowest pack voltage hevco accepts, and its check on a battery energy: `hevco simulate` checks
-//! the design it runs ([`crate::simulate::check_pack_voltage`]); a study file is checked when it is
-//! read ([`crate::config::Config::from_toml_str`]: `[design] batt_kwh` and the lower bound of
-//! `[bounds] batt_kwh`, the smallest pack the study may size), so that a study never searches
-//! packs that `simulate` would refuse to replay.
+//! The checks of a design's sizes, one place for every front-end: [`Design`]'s ranges and the lowest
+//! pack voltage hevco accepts. [`crate::config::Config::validate`] applies them to `[design]` and to the
+//! lower bound of `[bounds] batt_kwh` (the smallest pack the study may size, so that a study never
+//! searches packs that `simulate` would refuse to replay); the CLI's design flags and Python's design
+//! arguments go through [`crate::config::Config::design_given`], whose messages name the keys
+//! (`design.ice_kw`, …) that the front-end renames to its flag or argument.
 
 use hevco_sim::battery::{Cell, CellParams, Pack};
 use hevco_sim::error::{fmt_num, SimError};
+use hevco_sim::vehicle::Design;
+
+/// The keys of a design's sizes, in the order of [`super::Config::design_given`]'s arguments.
+pub const DESIGN_KEYS: [&str; 3] = ["design.ice_kw", "design.batt_kwh", "design.em_kw"];
 
 /// The lowest nominal pack voltage accepted, V: 48 V, the lowest traction bus in use (48 V mild
 /// hybrids, LV 148 / ISO 21780). Below it the pack model (all cells in series, one current) would drive
@@ -55,18 +60,81 @@ pub(crate) fn check_pack_energy(location: &str, batt_kwh: f64, cell: &CellParams
 }
 
 impl super::Config {
-    /// The pack of `[design] batt_kwh` and of the lower bound of `[bounds] batt_kwh` (the smallest
-    /// the study may size) at [`MIN_PACK_VOLTAGE_V`] or above (checked when a
-    /// file is read, not by [`super::Config::validate`], so that a study built in code may still probe
-    /// designs beyond any buildable one).
-    pub fn check_pack_voltages(&self) -> Result<(), SimError> {
-        self.check_pack_energy("design.batt_kwh", self.design.batt_kwh)?;
-        self.check_pack_energy("bounds.batt_kwh (lower bound)", self.bounds.batt_kwh[0])
-    }
-
     /// A pack of `batt_kwh` of this config's cell at [`MIN_PACK_VOLTAGE_V`] or above; `location`
     /// names the key or flag in the message.
     pub fn check_pack_energy(&self, location: &str, batt_kwh: f64) -> Result<(), SimError> {
         check_pack_energy(location, batt_kwh, &self.battery)
+    }
+
+    /// The design of the sizes given (each `None`: the config's `[design]`), checked as
+    /// [`super::Config::validate`] checks `[design]`: [`Design`]'s ranges and a pack of at least
+    /// [`MIN_PACK_VOLTAGE_V`]. Messages name the keys of [`DESIGN_KEYS`].
+    ///
+    /// ```
+    /// let cfg = hevco::config::Config::default();
+    /// assert_eq!(cfg.design_given(Some(30.0), None, None).unwrap().ice_kw, 30.0);
+    /// let err = cfg.design_given(None, Some(0.01), None).unwrap_err().to_string();
+    /// assert!(err.starts_with("design.batt_kwh: got 0.01 kWh = 1 cell(s) in series"), "{err}");
+    /// let err = cfg.design_given(Some(0.5), None, None).unwrap_err().to_string();
+    /// assert_eq!(err, "design.ice_kw: got 0.5; allowed: a number from 1 to 2000 kW");
+    /// ```
+    pub fn design_given(
+        &self,
+        ice_kw: Option<f64>,
+        batt_kwh: Option<f64>,
+        em_kw: Option<f64>,
+    ) -> Result<Design, SimError> {
+        let d = &self.design;
+        let design = Design {
+            ice_kw: ice_kw.unwrap_or(d.ice_kw),
+            batt_kwh: batt_kwh.unwrap_or(d.batt_kwh),
+            em_kw: em_kw.unwrap_or(d.em_kw),
+        };
+        let (p_lo, p_hi) = Design::POWER_KW_RANGE;
+        let (e_lo, e_hi) = Design::ENERGY_KWH_RANGE;
+        for (key, v, lo, hi, unit) in [
+            (DESIGN_KEYS[0], design.ice_kw, p_lo, p_hi, "kW"),
+            (DESIGN_KEYS[1], design.batt_kwh, e_lo, e_hi, "kWh"),
+            (DESIGN_KEYS[2], design.em_kw, p_lo, p_hi, "kW"),
+        ] {
+            if !(v.is_finite() && (lo..=hi).contains(&v)) {
+                return Err(SimError::invalid(
+                    key,
+                    fmt_num(v),
+                    format!("a number from {lo} to {hi} {unit}"),
+                ));
+            }
+        }
+        self.check_pack_energy(DESIGN_KEYS[1], design.batt_kwh)?;
+        Ok(design)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::config::Config;
+
+    #[test]
+    fn validate_checks_the_design_ranges_and_the_48_v_pack_of_a_config_built_in_code() {
+        let mut config = Config::default();
+        config.design.batt_kwh = 0.5;
+        let err = config.validate().unwrap_err().to_string();
+        assert!(
+            err.starts_with("design.batt_kwh: got 0.5 kWh = 10 cell(s) in series, 36.0 V"),
+            "{err}"
+        );
+        config.design.batt_kwh = 9.0;
+        config.design.em_kw = 5000.0;
+        let err = config.validate().unwrap_err().to_string();
+        assert_eq!(err, "design.em_kw: got 5000; allowed: a number from 1 to 2000 kW");
+        config.design.em_kw = 97.0;
+        config.bounds.batt_kwh = [0.5, 20.0];
+        let err = config.validate().unwrap_err().to_string();
+        assert!(
+            err.starts_with("bounds.batt_kwh (lower bound): got 0.5 kWh"),
+            "{err}"
+        );
+        config.bounds.batt_kwh = [0.71, 20.0];
+        assert!(config.validate().is_ok());
     }
 }
