@@ -66,7 +66,8 @@ fn ten_seeds_agree_on_the_optimum_cost_within_half_a_percent() {
         "optimum cost over seeds 1–10: {lo:.1} … {hi:.1} € ({:.3} %)",
         (hi - lo) / lo * 100.0
     );
-    // Measured: 0.31 % (14 833.9 … 14 880.0 €) with the default q = 0.1.
+    // Measured: 0.17 % (15 361.1 … 15 387.7 €) with the default q = 0.1 (0.31 %, 14 833.9 … 14 880.0 €,
+    // with the DC-DC sized to the pack, sessions 1–6).
     assert!((hi - lo) / lo < 0.005, "{costs:?}");
 }
 
