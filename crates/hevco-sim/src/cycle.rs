@@ -332,3 +332,26 @@ fn excerpt(text: &str) -> String {
 
 #[cfg(test)]
 mod tests;
+
+/// The road load of a CSV grade (inline: it reads `vehicle`, which reads cycles).
+#[cfg(test)]
+mod grade_tests {
+    use super::*;
+
+    #[test]
+    fn a_percent_grade_from_csv_gives_the_road_load_of_that_slope() {
+        // 6 % at 15 m/s: grade power m·g·sin(atan 0.06)·v, sin(atan 0.06) = 0.06/√1.0036.
+        let body = crate::vehicle::BodyParams::default();
+        let csv = "time_s,speed_kmh,grade_pct\n0,54,0\n1,54,6\n";
+        let c = DriveCycle::from_csv_reader(csv.as_bytes(), "hill.csv").unwrap();
+        assert!((c.speed_mps()[1] - 15.0).abs() < 1e-12, "54 km/h is 15 m/s");
+        let flat = DriveCycle::new("flat", vec![0.0, 1.0], vec![15.0, 15.0], vec![0.0, 0.0]).unwrap();
+        let hill = crate::vehicle::WheelDemand::new(&body, &c).steps[0].pwr_wheel_w;
+        let flat = crate::vehicle::WheelDemand::new(&body, &flat).steps[0].pwr_wheel_w;
+        let (sin_a, cos_a) = (0.06 / 1.0036f64.sqrt(), 1.0 / 1.0036f64.sqrt());
+        let m_g = body.mass_kg * body.gravity_m_s2;
+        let roll = body.rolling_resistance_coefficient * m_g * 15.0;
+        let want = flat + m_g * sin_a * 15.0 - roll * (1.0 - cos_a);
+        assert!((hill - want).abs() < 1e-6, "{hill} W vs {want} W");
+    }
+}

@@ -80,7 +80,9 @@ fn every_corner_is_finite_under(formulation: Formulation) {
 fn designs_far_outside_the_bounds_are_penalised_not_errors() {
     let mut config = Config::default();
     config.bounds.ice_kw = [0.5, 2000.0];
-    config.bounds.batt_kwh = [0.01, 500.0];
+    // The battery's lower bound stays at the 48 V pack `Config::validate` requires (14 cells); the probes
+    // below evaluate smaller packs directly (`evaluate` takes any point).
+    config.bounds.batt_kwh = [0.71, 500.0];
     config.bounds.em_kw = [0.5, 2000.0];
     config.inner.max_evaluations = 12;
     config.inner.archive_size = 4;
