@@ -47,6 +47,7 @@ pub mod cycles;
 pub mod ems;
 pub mod engine;
 pub mod error;
+pub mod layout;
 pub mod maps;
 pub mod motor;
 pub mod performance;

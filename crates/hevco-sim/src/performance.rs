@@ -7,7 +7,9 @@
 //!   clutch slips and the engine gives its idle-speed torque); motor `T_max(ω_em)·G_r·η_red / R_w` with
 //!   `ω_em = v·G_r/R_w`, further limited by what the pack can deliver at SoC₀ (discharge-current and
 //!   voltage limits, through the DC-DC converter and the inverter, with the motor's efficiency at that
-//!   point);
+//!   point); in the P2 layout ([`crate::layout`]) the motor turns with the gearbox input,
+//!   `ω_em = v·r_k/R_w` and `T_max(ω_em)·r_k·η_gb / R_w` in gear `k`, and the hybrid force is the best
+//!   gear's engine + motor force (both machines in the same gear);
 //! * **resistance** `F_res(v, a) = ½ρC_DAv² + C_r·m·g·cos a + m·g·sin a`.
 //!
 //! **0–100 km/h**: `m·C_J·dv/dt = F_hybrid(v) − F_res(v, 0)` integrated from rest with a 0.01 s explicit
@@ -22,6 +24,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::battery::CellState;
+use crate::layout::Layout;
 use crate::transmission::input_power_w;
 use crate::vehicle::Vehicle;
 
@@ -42,35 +45,77 @@ pub struct Performance {
 
 /// Largest engine tractive force at the wheel at speed `v_mps`, N.
 pub fn engine_force_n(vehicle: &Vehicle, v_mps: f64) -> f64 {
+    (0..vehicle.config.transmission.gear_ratios.len())
+        .map(|k| engine_gear_force_n(vehicle, v_mps, k))
+        .fold(0.0, f64::max)
+}
+
+/// The engine's tractive force in gear `k` (0 when it would over-speed), N.
+fn engine_gear_force_n(vehicle: &Vehicle, v_mps: f64, k: usize) -> f64 {
     let tx = &vehicle.config.transmission;
     let r_w = vehicle.config.body.wheel_radius_m;
     let engine = &vehicle.engine;
     let idle = engine.map().idle_speed_rad_s();
     let w_max = engine.map().max_speed_rad_s();
-    (0..tx.gear_ratios.len())
-        .map(|k| {
-            let ratio = tx.overall_ratio(k);
-            let w = v_mps * ratio / r_w;
-            if w > w_max {
-                0.0
-            } else {
-                engine.max_torque_nm(w.max(idle)) * ratio * tx.gearbox_efficiency / r_w
-            }
-        })
-        .fold(0.0, f64::max)
+    let ratio = tx.overall_ratio(k);
+    let w = v_mps * ratio / r_w;
+    if w > w_max {
+        0.0
+    } else {
+        engine.max_torque_nm(w.max(idle)) * ratio * tx.gearbox_efficiency / r_w
+    }
 }
 
-/// Largest motor tractive force at the wheel at speed `v_mps` with the pack at `soc`, N.
+/// The motor's tractive force in gear `k` of a P2 layout (0 beyond the engine's or the motor's top
+/// speed: the shift schedule keeps the shaft within the engine's), N.
+fn p2_motor_gear_force_n(vehicle: &Vehicle, v_mps: f64, soc: f64, k: usize) -> f64 {
+    let tx = &vehicle.config.transmission;
+    let ratio = tx.overall_ratio(k);
+    if v_mps * ratio / vehicle.config.body.wheel_radius_m > vehicle.engine.map().max_speed_rad_s() {
+        return 0.0;
+    }
+    motor_force_through_n(vehicle, v_mps, soc, ratio, tx.gearbox_efficiency)
+}
+
+/// The largest hybrid tractive force: engine plus motor (P2: in the same gear, the best gear), N.
+pub fn hybrid_force_n(vehicle: &Vehicle, v_mps: f64, soc: f64) -> f64 {
+    match vehicle.config.powertrain.layout {
+        Layout::AfterGearbox => engine_force_n(vehicle, v_mps) + motor_force_n(vehicle, v_mps, soc),
+        Layout::P2 => (0..vehicle.config.transmission.gear_ratios.len())
+            .map(|k| engine_gear_force_n(vehicle, v_mps, k) + p2_motor_gear_force_n(vehicle, v_mps, soc, k))
+            .fold(0.0, f64::max),
+    }
+}
+
+/// Largest motor tractive force at the wheel at speed `v_mps` with the pack at `soc`, N (P2: the
+/// best gear's).
 pub fn motor_force_n(vehicle: &Vehicle, v_mps: f64, soc: f64) -> f64 {
     let tx = &vehicle.config.transmission;
+    match vehicle.config.powertrain.layout {
+        Layout::AfterGearbox => motor_force_through_n(
+            vehicle,
+            v_mps,
+            soc,
+            tx.motor_reduction_ratio,
+            tx.motor_reduction_efficiency,
+        ),
+        Layout::P2 => (0..tx.gear_ratios.len())
+            .map(|k| p2_motor_gear_force_n(vehicle, v_mps, soc, k))
+            .fold(0.0, f64::max),
+    }
+}
+
+/// The motor's tractive force through a reduction of `ratio` and efficiency `eta` (motor speed /
+/// wheel speed), N.
+fn motor_force_through_n(vehicle: &Vehicle, v_mps: f64, soc: f64, ratio: f64, eta: f64) -> f64 {
     let r_w = vehicle.config.body.wheel_radius_m;
     let motor = &vehicle.motor;
-    let w_em = v_mps * tx.motor_reduction_ratio / r_w;
+    let w_em = v_mps * ratio / r_w;
     if w_em > motor.max_speed_rad_s() {
         return 0.0;
     }
     let trq_max = motor.max_torque_nm(w_em);
-    let force_torque = trq_max * tx.motor_reduction_ratio * tx.motor_reduction_efficiency / r_w;
+    let force_torque = trq_max * ratio * eta / r_w;
     if w_em <= 0.0 {
         return force_torque;
     }
@@ -86,8 +131,8 @@ pub fn motor_force_n(vehicle: &Vehicle, v_mps: f64, soc: f64) -> f64 {
         pwr_shaft_w = (trq_max * w_em).min(pwr_elec_w * eta);
     }
     // Wheel power = shaft power through the reduction; force = power / speed.
-    let pwr_wheel_w = pwr_shaft_w * tx.motor_reduction_efficiency;
-    debug_assert!(input_power_w(pwr_wheel_w, tx.motor_reduction_efficiency) <= pwr_shaft_w + 1e-6);
+    let pwr_wheel_w = pwr_shaft_w * eta;
+    debug_assert!(input_power_w(pwr_wheel_w, eta) <= pwr_shaft_w + 1e-6);
     (pwr_wheel_w / v_mps).min(force_torque)
 }
 
@@ -150,7 +195,7 @@ fn top_speed_kmh(excess: impl Fn(f64) -> f64) -> f64 {
 pub fn performance(vehicle: &Vehicle, soc: f64, gradeability_speed_kmh: f64) -> Performance {
     let b = &vehicle.config.body;
     let m_eff = b.mass_kg * b.rotational_inertia_coefficient;
-    let hybrid = |v: f64| engine_force_n(vehicle, v) + motor_force_n(vehicle, v, soc);
+    let hybrid = |v: f64| hybrid_force_n(vehicle, v, soc);
     // 0–100 km/h.
     let (dt, target) = (0.01, 100.0 / 3.6);
     let (mut v, mut t) = (0.0f64, 0.0f64);

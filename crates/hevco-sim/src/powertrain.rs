@@ -10,6 +10,8 @@
 //! output = input · η (`output_power_fast_w`, `input_power_fast_w`, with 1/η precomputed).
 
 use crate::ems::Formulation;
+use crate::error::SimError;
+use crate::layout::{Layout, Shaft, StepGearing};
 use crate::table::{fmax, fmin};
 use crate::vehicle::Vehicle;
 
@@ -26,10 +28,14 @@ pub(crate) fn input_power_fast_w(pwr_out_w: f64, eta: f64, inv_eta: f64) -> f64 
     pwr_out_w * if pwr_out_w >= 0.0 { inv_eta } else { eta }
 }
 
-/// The engine's power available at the wheel in each gear at one wheel speed, computed on demand.
+/// The engine's power available at the wheel in each gear it may use at one wheel speed (gears
+/// `lo..ratios.len()`, the step's [`StepGearing`]), computed on demand.
 pub(crate) struct EngineAvailability<'a> {
     pub(crate) engine: &'a crate::engine::Engine,
+    /// Overall ratios up to the last gear the engine may use.
     pub(crate) ratios: &'a [f64],
+    /// The first gear the engine may use.
+    pub(crate) lo: usize,
     pub(crate) w_wheel: f64,
     pub(crate) idle_rad_s: f64,
     pub(crate) ice_max_rad_s: f64,
@@ -65,7 +71,7 @@ impl EngineAvailability<'_> {
     pub(crate) fn max_power_w(&mut self) -> f64 {
         let mut pwr_max_w = 0.0f64;
         if self.w_wheel > 0.0 {
-            for k in 0..self.ratios.len() {
+            for k in self.lo..self.ratios.len() {
                 pwr_max_w = fmax(pwr_max_w, self.gear_power_w(k));
             }
         }
@@ -76,7 +82,7 @@ impl EngineAvailability<'_> {
     #[inline(always)]
     pub(crate) fn has_power(&mut self) -> bool {
         if self.w_wheel > 0.0 {
-            for k in (0..self.ratios.len()).rev() {
+            for k in (self.lo..self.ratios.len()).rev() {
                 if self.gear_power_w(k) > 0.0 {
                     return true;
                 }
@@ -90,7 +96,7 @@ impl EngineAvailability<'_> {
     /// moving vehicle (`has_power()` true).
     #[inline(always)]
     pub(crate) fn clamp_w(&mut self, pwr_w: f64) -> f64 {
-        for k in (0..self.ratios.len()).rev() {
+        for k in (self.lo..self.ratios.len()).rev() {
             if self.gear_power_w(k) >= pwr_w {
                 return pwr_w;
             }
@@ -126,6 +132,8 @@ pub(crate) struct Powertrain<'a> {
     pub(crate) g_r: f64,
     pub(crate) n_gears: usize,
     pub(crate) ratios: [f64; 16],
+    /// Where the motor sits (`[powertrain] layout`).
+    pub(crate) layout: Layout,
     pub(crate) idle_rad_s: f64,
     pub(crate) ice_max_rad_s: f64,
     pub(crate) em_max_rad_s: f64,
@@ -292,9 +300,12 @@ pub(crate) struct StepFlows {
 
 impl<'a> Powertrain<'a> {
     /// The powertrain of `vehicle` under `formulation` (`bms`: charging clamped at the C-rate limit;
-    /// `paper`: limited by the voltage limit alone).
-    pub(crate) fn new(vehicle: &'a Vehicle, formulation: Formulation) -> Self {
+    /// `paper`: limited by the voltage limit alone). An error when the gearbox has no gear or more
+    /// than [`crate::transmission::MAX_GEARS`] (`Vehicle`'s fields are public, so a vehicle built
+    /// valid may be changed after [`Vehicle::new`] checked it).
+    pub(crate) fn new(vehicle: &'a Vehicle, formulation: Formulation) -> Result<Self, SimError> {
         let tx = &vehicle.config.transmission;
+        tx.check_gear_count()?;
         let conv = &vehicle.config.converters;
         let engine = &vehicle.engine;
         let motor = &vehicle.motor;
@@ -307,7 +318,13 @@ impl<'a> Powertrain<'a> {
         }
         let (eta_map_lo, eta_map_hi) = motor.efficiency_range();
         let idle_map_rate_g_s = engine.fuel_rate_g_s(engine.map().idle_speed_rad_s(), 0.0);
-        Self {
+        let layout = vehicle.config.powertrain.layout;
+        // The motor's driveline: its own reduction, or (P2) the gearbox it shares.
+        let eta_red = match layout {
+            Layout::AfterGearbox => tx.motor_reduction_efficiency,
+            Layout::P2 => tx.gearbox_efficiency,
+        };
+        Ok(Self {
             engine,
             motor,
             cell,
@@ -315,16 +332,17 @@ impl<'a> Powertrain<'a> {
             n_cells,
             inv_n_cells: 1.0 / n_cells,
             eta_gb: tx.gearbox_efficiency,
-            eta_red: tx.motor_reduction_efficiency,
+            eta_red,
             eta_inv: vehicle.inverter_efficiency,
             eta_dcdc: conv.dcdc_efficiency,
-            inv_eta_red: 1.0 / tx.motor_reduction_efficiency,
+            inv_eta_red: 1.0 / eta_red,
             inv_eta_inv: 1.0 / vehicle.inverter_efficiency,
             inv_eta_dcdc: 1.0 / conv.dcdc_efficiency,
             aux_w: conv.aux_power_w,
             g_r: tx.motor_reduction_ratio,
             n_gears,
             ratios,
+            layout,
             idle_rad_s: engine.map().idle_speed_rad_s(),
             ice_max_rad_s: engine.map().max_speed_rad_s(),
             em_max_rad_s: motor.max_speed_rad_s(),
@@ -348,13 +366,29 @@ impl<'a> Powertrain<'a> {
                 .engine
                 .cold_start
                 .then(|| vehicle.config.engine.warmup.clone()),
-        }
+        })
     }
 
-    /// Motor speed at a wheel speed, rad/s.
+    /// The step's gearing by the layout: the motor's speed and the gears the engine may use at
+    /// wheel speed `w_wheel` and wheel demand `pwr_dem_w` ([`Layout::gearing`]; P2: the shift
+    /// schedule on the shaft's combined full-load torque).
     #[inline(always)]
-    pub(crate) fn motor_speed(&self, w_wheel: f64) -> f64 {
-        w_wheel * self.g_r
+    pub(crate) fn gearing(&self, w_wheel: f64, pwr_dem_w: f64) -> StepGearing {
+        let shaft = Shaft {
+            ratios: &self.ratios[..self.n_gears],
+            min_shift_rad_s: self.tx.min_shift_speed_rad_s,
+            max_rad_s: self.ice_max_rad_s,
+            max_torque_fraction: self.tx.max_torque_fraction,
+            eta_gb: self.eta_gb,
+        };
+        self.layout.gearing(&shaft, self.g_r, w_wheel, pwr_dem_w, |w_in| {
+            let trq_em_nm = if self.motor_on(w_in) {
+                self.motor.max_torque_nm(w_in)
+            } else {
+                0.0
+            };
+            self.engine.max_torque_nm(fmax(w_in, self.idle_rad_s)) + trq_em_nm
+        })
     }
 
     /// True when the motor can turn at `w_em` (and the vehicle moves).
@@ -363,17 +397,20 @@ impl<'a> Powertrain<'a> {
         w_em > 0.0 && w_em <= self.em_max_rad_s
     }
 
-    /// The engine's availability at one wheel speed, filling the given per-gear tables.
+    /// The engine's availability at one wheel speed in the step's gears, filling the given per-gear
+    /// tables.
     #[inline(always)]
     pub(crate) fn availability<'s>(
         &'s self,
         w_wheel: f64,
+        gearing: &StepGearing,
         gear_pwr: &'s mut [f64; 16],
         trq_full_nm: &'s mut [f64; 16],
     ) -> EngineAvailability<'s> {
         EngineAvailability {
             engine: self.engine,
-            ratios: &self.ratios[..self.n_gears],
+            ratios: &self.ratios[..gearing.gear_hi],
+            lo: gearing.gear_lo,
             w_wheel,
             idle_rad_s: self.idle_rad_s,
             ice_max_rad_s: self.ice_max_rad_s,
@@ -398,8 +435,9 @@ impl<'a> Powertrain<'a> {
         // above idle speed, and its rounding residue is part of the golden summaries.
         let pwr_gb_in_w = pwr_ice_w / self.eta_gb;
         // The highest gear that qualifies; only when none does, the one offering the most power.
+        let (lo, hi) = (avail.lo, avail.ratios.len());
         let mut chosen = None;
-        for k in (0..self.n_gears).rev() {
+        for k in (lo..hi).rev() {
             let w_in = w_wheel * self.ratios[k];
             if w_in >= tx.min_shift_speed_rad_s
                 && w_in <= self.ice_max_rad_s
@@ -419,8 +457,8 @@ impl<'a> Powertrain<'a> {
         let k = chosen.unwrap_or_else(|| {
             avail.max_power_w();
             let gear_pwr = &*avail.gear_pwr;
-            let mut best = 0;
-            for k in (0..self.n_gears).rev() {
+            let mut best = lo;
+            for k in (lo..hi).rev() {
                 if gear_pwr[k] > gear_pwr[best] {
                     best = k;
                 }
@@ -499,13 +537,14 @@ mod tests {
             Design::PAPER_BEFORE,
         )
         .unwrap();
-        let pt = Powertrain::new(&v, Formulation::Paper);
+        let pt = Powertrain::new(&v, Formulation::Paper).unwrap();
         let tx = &v.config.transmission;
         let top = tx.gear_ratios.len() - 1;
         let w_edge = v.engine.map().max_speed_rad_s() / tx.overall_ratio(top);
         let availability = |w_wheel: f64| {
             let (mut gear_pwr, mut trq_full_nm) = ([0.0; 16], [0.0; 16]);
-            let mut a = pt.availability(w_wheel, &mut gear_pwr, &mut trq_full_nm);
+            let gearing = pt.gearing(w_wheel, 0.0);
+            let mut a = pt.availability(w_wheel, &gearing, &mut gear_pwr, &mut trq_full_nm);
             (a.has_power(), a.max_power_w())
         };
         let (has, pwr_w) = availability(0.999 * w_edge);

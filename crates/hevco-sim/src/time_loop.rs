@@ -176,7 +176,7 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
     options: &SimOptions,
 ) -> Result<SimResult, SimError> {
     let (formulation, initial, window) = (setting.formulation, &setting.initial, &setting.window);
-    let pt = Powertrain::new(vehicle, formulation);
+    let pt = Powertrain::new(vehicle, formulation)?;
     let (motor, cell) = (pt.motor, pt.cell);
     let (n_cells, inv_n_cells) = (pt.n_cells, pt.inv_n_cells);
     let inv_capacity_ah = 1.0 / pt.capacity_ah;
@@ -208,7 +208,8 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
     for (i, step) in demand.steps.iter().enumerate() {
         let dt = step.dt_s;
         let w_wheel = step.spd_wheel_rad_s;
-        let w_em = pt.motor_speed(w_wheel);
+        let gearing = pt.gearing(w_wheel, step.pwr_wheel_w);
+        let w_em = gearing.w_em;
         let loc_soc = state.locate_soc(cell);
         let loc_em = motor.locate_speed(w_em);
         let (v_oc, r_int) = cell.ocv_r_located(loc_soc);
@@ -236,7 +237,7 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
             cell_e: v_oc - st.v_cp_v,
             cell_r: r_int,
             engine_on: state.engine_on,
-            avail: pt.availability(w_wheel, &mut gear_pwr, &mut trq_full_nm),
+            avail: pt.availability(w_wheel, &gearing, &mut gear_pwr, &mut trq_full_nm),
         };
         let Split {
             pwr_ice_w,
@@ -252,7 +253,7 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
         // Engine path (the gears the controller filled are not looked up again).
         let mut engine_point = EnginePoint::OFF;
         if pwr_ice_w > 0.0 {
-            let mut avail = pt.availability(w_wheel, &mut gear_pwr, &mut trq_full_nm);
+            let mut avail = pt.availability(w_wheel, &gearing, &mut gear_pwr, &mut trq_full_nm);
             avail.filled = gears_filled;
             engine_point = pt.engine_point(w_wheel, pwr_ice_w, &mut avail);
             let engine = engine_point.flows(pwr_ice_w, fuel_lhv_j_per_g);

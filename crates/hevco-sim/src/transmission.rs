@@ -50,16 +50,26 @@ impl Default for TransmissionParams {
     }
 }
 
+/// The most gears a gearbox may have (the kernel's per-gear tables are this long).
+pub const MAX_GEARS: usize = 16;
+
 impl TransmissionParams {
-    /// Checks every field (messages name `transmission.<key>`).
-    pub fn validate(&self) -> Result<(), SimError> {
-        if self.gear_ratios.is_empty() || self.gear_ratios.len() > 16 {
+    /// The number of gears is 1 to [`MAX_GEARS`] (allocates only for the error).
+    pub fn check_gear_count(&self) -> Result<(), SimError> {
+        let n = self.gear_ratios.len();
+        if n == 0 || n > MAX_GEARS {
             return Err(SimError::invalid(
                 "transmission.gear_ratios",
-                format!("{} gears", self.gear_ratios.len()),
-                "1 to 16 gears",
+                format!("{n} gears"),
+                format!("1 to {MAX_GEARS} gears"),
             ));
         }
+        Ok(())
+    }
+
+    /// Checks every field (messages name `transmission.<key>`).
+    pub fn validate(&self) -> Result<(), SimError> {
+        self.check_gear_count()?;
         for (i, g) in self.gear_ratios.iter().enumerate() {
             check_positive(&format!("transmission.gear_ratios[{i}]"), *g, "")?;
             if i > 0 && *g >= self.gear_ratios[i - 1] {

@@ -26,6 +26,7 @@ use crate::battery::{Cell, CellParams, Pack};
 use crate::cycle::DriveCycle;
 use crate::engine::{Engine, EngineMap};
 use crate::error::{check_efficiency, check_range, SimError};
+use crate::layout::PowertrainParams;
 use crate::motor::{Motor, MotorMap};
 use crate::road_load::RoadLoad;
 use crate::transmission::TransmissionParams;
@@ -306,6 +307,9 @@ pub struct VehicleConfig {
     /// Start and idle fuel (default: the paper's, none).
     #[serde(skip_serializing_if = "EngineOpsParams::is_papers")]
     pub engine: EngineOpsParams,
+    /// The layout (`[powertrain] layout`, default the paper's `after-gearbox`; [`crate::layout`]).
+    #[serde(skip_serializing_if = "PowertrainParams::is_default")]
+    pub powertrain: PowertrainParams,
 }
 
 impl VehicleConfig {

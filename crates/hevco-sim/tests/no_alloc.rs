@@ -105,3 +105,43 @@ fn simulate_demand_allocates_the_same_for_100_and_1000_steps() {
         "trace allocations grow with the steps: {t_short} vs {t_long}"
     );
 }
+
+#[test]
+fn a_p2_run_allocates_the_same_for_100_and_1000_steps() {
+    // The layout's gearing (shift schedule, motor on the gearbox input) is computed per step without
+    // the heap, for the rules and for the ECMS (whose candidates are reserved before the loop).
+    let mut config = VehicleConfig::default();
+    config.powertrain.layout = hevco_sim::layout::Layout::P2;
+    let vehicle = Vehicle::new(
+        &config,
+        default_engine_map(),
+        default_motor_map(),
+        Design::PAPER_BEFORE,
+    )
+    .expect("valid design");
+    let (short, long) = (demand(&vehicle, 100), demand(&vehicle, 1000));
+    let plain = SimOptions::default();
+    let (n_short, n_long) = (
+        allocations_of_a_run(&vehicle, &short, &plain),
+        allocations_of_a_run(&vehicle, &long, &plain),
+    );
+    assert!(
+        n_short == n_long && n_long <= 1,
+        "rules: {n_short} for 100, {n_long} for 1000"
+    );
+    let ecms = |d: &WheelDemand| {
+        let params = hevco_sim::ecms::EcmsParams {
+            s: Some(3.0),
+            ..Default::default()
+        };
+        let before = allocations();
+        let run =
+            hevco_sim::ecms::ecms_charge_sustaining(&vehicle, &params, &EmsParams::default(), d, &plain)
+                .expect("valid run");
+        let after = allocations();
+        drop(run);
+        after - before
+    };
+    let (e_short, e_long) = (ecms(&short), ecms(&long));
+    assert_eq!(e_short, e_long, "ECMS: {e_short} for 100, {e_long} for 1000");
+}

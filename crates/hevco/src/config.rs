@@ -37,7 +37,7 @@
 //! strategy = "rule"              # "rule", "ecms" (+ [controller.ecms]) or "dp" (+ [controller.dp])
 //! [dp_reference]                 # the DP fuel lower bound of the optimum (config/dp_reference.rs)
 //! enabled = true
-//! # [body] [transmission] [converters] [battery] [cost] [constraints]: see hevco-sim
+//! # [body] [transmission] [converters] [battery] [engine] [powertrain] [cost] [constraints]: see hevco-sim
 //! ```
 
 use serde::{Deserialize, Serialize};
@@ -47,6 +47,7 @@ use hevco_sim::cost::CostParams;
 use hevco_sim::ems::EmsParams;
 use hevco_sim::error::SimError;
 use hevco_sim::sim::ConstraintLimits;
+use hevco_sim::layout::PowertrainParams;
 use hevco_sim::transmission::TransmissionParams;
 use hevco_sim::vehicle::{BodyParams, ConverterParams, Design, EngineOpsParams, VehicleConfig};
 
@@ -86,6 +87,9 @@ pub struct Config {
     /// Start and idle fuel (`[engine]`; default the paper's: none).
     #[serde(skip_serializing_if = "EngineOpsParams::is_papers")]
     pub engine: EngineOpsParams,
+    /// The layout (`[powertrain] layout`; default the paper's, `after-gearbox`).
+    #[serde(skip_serializing_if = "PowertrainParams::is_default")]
+    pub powertrain: PowertrainParams,
     /// Energy management (its `tau_s` is the initial τ).
     pub ems: EmsParams,
     /// Prices (Table 3).
@@ -240,6 +244,7 @@ impl Default for Config {
             converters: ConverterParams::default(),
             battery: CellParams::default(),
             engine: EngineOpsParams::default(),
+            powertrain: PowertrainParams::default(),
             ems: EmsParams::default(),
             cost: CostParams::default(),
             constraints: ConstraintLimits::default(),
@@ -408,6 +413,7 @@ impl Config {
             converters: self.converters.clone(),
             battery: self.battery.clone(),
             engine: self.engine.clone(),
+            powertrain: self.powertrain,
         }
     }
 

@@ -28,7 +28,8 @@ pub(crate) enum StepKind {
     Braking,
 }
 
-/// Fills `out` with the candidate engine wheel powers of a step: `n_control` points evenly from 0 to
+/// Fills `out` with the candidate engine wheel powers of a step (the motor at `w_em`, the engine in
+/// the gears of `avail`: the step's gearing): `n_control` points evenly from 0 to
 /// the engine's maximum at this wheel speed, plus the demand itself when it lies inside (engine alone,
 /// motor idle), in increasing order (the last is the engine's maximum). Each candidate is split as
 /// [`StepContext::split_for_engine_power`] does, with the motor's torque limits (the pack's limits
@@ -36,6 +37,7 @@ pub(crate) enum StepKind {
 pub(crate) fn engine_candidates(
     pt: &Powertrain<'_>,
     step: &crate::vehicle::DemandStep,
+    w_em: f64,
     n_control: usize,
     avail: &mut EngineAvailability<'_>,
     out: &mut Vec<Candidate>,
@@ -43,7 +45,6 @@ pub(crate) fn engine_candidates(
     out.clear();
     let pwr_dem_w = step.pwr_wheel_w;
     let w_wheel = step.spd_wheel_rad_s;
-    let w_em = pt.motor_speed(w_wheel);
     if w_wheel <= 0.0 {
         out.push(Candidate {
             pwr_cell_w: pt.pack_power_w(0.0) * pt.inv_n_cells,

@@ -280,7 +280,7 @@ pub fn dp_optimal_until(
     ems.validate()?;
     let hard = ems.with_hard_c_rate_limit();
     let ems = if dp.hard_c_rate_limit { &hard } else { ems };
-    let pt = Powertrain::new(vehicle, ems.formulation);
+    let pt = Powertrain::new(vehicle, ems.formulation)?;
     let mut plan: Option<VcpPlan> = None;
     loop {
         let Some(ctg) = backward(

@@ -454,8 +454,9 @@ pub(super) fn backward(
         let step = &demand.steps[k];
         let here = ctg.vcp[k];
         let m_here = here.n;
-        let mut avail = pt.availability(step.spd_wheel_rad_s, &mut gear_pwr, &mut trq_full_nm);
-        let kind = engine_candidates(pt, step, dp.n_control, &mut avail, &mut candidates);
+        let gearing = pt.gearing(step.spd_wheel_rad_s, step.pwr_wheel_w);
+        let mut avail = pt.availability(step.spd_wheel_rad_s, &gearing, &mut gear_pwr, &mut trq_full_nm);
+        let kind = engine_candidates(pt, step, gearing.w_em, dp.n_control, &mut avail, &mut candidates);
         row.resize(m_here * n_soc, 0.0);
         j_lo.resize(m_here, 0.0);
         j_hi.resize(m_here, 0.0);
@@ -527,6 +528,7 @@ impl Controller for DpPolicy<'_> {
         let kind = engine_candidates(
             ctx.pt,
             ctx.step,
+            ctx.w_em,
             self.ctg.n_control,
             &mut ctx.avail,
             &mut self.candidates,

@@ -1,0 +1,228 @@
+//! Powertrain layouts (`[powertrain] layout`): where the motor meets the driveline, which decides its
+//! speed and the losses between it and the wheels, and the gears the engine may use at each step.
+//!
+//! * `after-gearbox` ([`Layout::AfterGearbox`], the default, the paper's): the motor drives the wheels
+//!   through its own fixed reduction `G_r` (`transmission.motor_reduction_ratio`, efficiency
+//!   `motor_reduction_efficiency`), after the gearbox (a P3/P4 machine in the P0–P4 naming); its speed is
+//!   `ω_em = G_r·ω_wheel` whatever the gear, and the engine chooses its gear by its own power (the gear
+//!   rule of [`crate::transmission`]).
+//! * `p2` ([`Layout::P2`]): the motor sits between the engine's disconnect clutch and the gearbox, on
+//!   the gearbox input shaft (the Hyundai/Kia TMED hybrids, VW/Audi, BMW, Mercedes P2 hybrids). It
+//!   shares the gearbox's ratios and its losses: `ω_em = G_k·G_fd,k·ω_wheel` in the step's gear `k`,
+//!   and its wheel power passes the gearbox's efficiency (`transmission.gearbox_efficiency`, β
+//!   convention; `motor_reduction_*` are not used). The disconnect clutch opens in electric-only
+//!   driving: the engine is declutched and does not turn (no drag, no fuel unless the controller keeps
+//!   it on, when it idles declutched). One shaft carries both machines, so the gear is that of the
+//!   shift schedule ([`shift_schedule_gear`]) on the whole traction demand and the combined full-load
+//!   torque of the shaft, whichever machine serves; the engine runs in that gear or not at all.
+//!
+//! Adding a layout: a variant here, its arm in [`Layout::gearing`] (the motor speed, the motor's
+//! driveline efficiency, the engine's gears) and its tests (`tests/layout.rs`); the controllers, the
+//! DP and the books see the layout only through [`StepGearing`].
+
+use serde::{Deserialize, Serialize};
+
+/// Where the motor sits in the driveline (`[powertrain] layout`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Layout {
+    /// The motor after the gearbox on its own fixed reduction (the paper's layout, the default).
+    #[default]
+    #[serde(rename = "after-gearbox")]
+    AfterGearbox,
+    /// The motor on the gearbox input shaft behind the engine's disconnect clutch.
+    #[serde(rename = "p2")]
+    P2,
+}
+
+impl Layout {
+    /// Every layout.
+    pub const ALL: [Layout; 2] = [Layout::AfterGearbox, Layout::P2];
+
+    /// The name in `[powertrain] layout`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Layout::AfterGearbox => "after-gearbox",
+            Layout::P2 => "p2",
+        }
+    }
+}
+
+/// The `[powertrain]` section of a vehicle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PowertrainParams {
+    /// Where the motor sits (default `after-gearbox`, the paper's).
+    pub layout: Layout,
+}
+
+impl PowertrainParams {
+    /// True for the paper's layout (the section is then not written).
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
+/// The driveline of one step as the layout sets it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct StepGearing {
+    /// Motor speed, rad/s.
+    pub(crate) w_em: f64,
+    /// First gear index the engine may use (0 = first gear).
+    pub(crate) gear_lo: usize,
+    /// One past the last gear index the engine may use.
+    pub(crate) gear_hi: usize,
+}
+
+/// What the shift schedule of a shaft with both machines needs (gathered once per run).
+pub(crate) struct Shaft<'a> {
+    /// Overall ratio per gear (gearbox × final drive), first gear first.
+    pub(crate) ratios: &'a [f64],
+    /// Lowest input speed at which a gear is chosen, rad/s.
+    pub(crate) min_shift_rad_s: f64,
+    /// Highest input speed (the engine's top speed), rad/s.
+    pub(crate) max_rad_s: f64,
+    /// Largest fraction of the full-load torque before shifting down.
+    pub(crate) max_torque_fraction: f64,
+    /// Gearbox efficiency.
+    pub(crate) eta_gb: f64,
+}
+
+impl Layout {
+    /// The step's gearing at wheel speed `w_wheel` and wheel demand `pwr_dem_w`: `g_r` the motor's
+    /// own reduction (after-gearbox), `full_load_nm(ω)` the shaft's combined full-load torque (P2).
+    #[inline(always)]
+    pub(crate) fn gearing(
+        self,
+        shaft: &Shaft<'_>,
+        g_r: f64,
+        w_wheel: f64,
+        pwr_dem_w: f64,
+        full_load_nm: impl Fn(f64) -> f64,
+    ) -> StepGearing {
+        match self {
+            Layout::AfterGearbox => StepGearing {
+                w_em: w_wheel * g_r,
+                gear_lo: 0,
+                gear_hi: shaft.ratios.len(),
+            },
+            Layout::P2 => {
+                let k = shift_schedule_gear(shaft, w_wheel, pwr_dem_w, full_load_nm);
+                StepGearing {
+                    w_em: w_wheel * shaft.ratios[k],
+                    gear_lo: k,
+                    gear_hi: k + 1,
+                }
+            }
+        }
+    }
+}
+
+/// The shift schedule of a shaft that carries both machines (P2): the gear rule of
+/// [`crate::transmission`] applied to the whole traction demand `max(P_dem, 0)/η_gb` at the gearbox
+/// input and the combined full-load torque `full_load_nm(ω_in)` (engine at `max(ω_in, ω_idle)` plus
+/// motor): the highest gear with `ω_min ≤ ω_in ≤ ω_max` and `P_in/ω_in ≤ f·T_full(ω_in)`; if none
+/// qualifies, the gear within `ω_max` whose full-load power `T_full·ω_in` is largest (first gear
+/// when all over-speed cannot happen below the top gear's limit; the top gear then).
+pub(crate) fn shift_schedule_gear(
+    shaft: &Shaft<'_>,
+    w_wheel: f64,
+    pwr_dem_w: f64,
+    full_load_nm: impl Fn(f64) -> f64,
+) -> usize {
+    let n = shaft.ratios.len();
+    let pwr_in_w = pwr_dem_w.max(0.0) / shaft.eta_gb;
+    for k in (0..n).rev() {
+        let w_in = w_wheel * shaft.ratios[k];
+        if w_in >= shaft.min_shift_rad_s
+            && w_in <= shaft.max_rad_s
+            && pwr_in_w <= shaft.max_torque_fraction * full_load_nm(w_in) * w_in
+        {
+            return k;
+        }
+    }
+    let mut best = (f64::NEG_INFINITY, n - 1);
+    for k in (0..n).rev() {
+        let w_in = w_wheel * shaft.ratios[k];
+        if w_in <= shaft.max_rad_s {
+            let pwr_w = full_load_nm(w_in) * w_in;
+            if pwr_w > best.0 {
+                best = (pwr_w, k);
+            }
+        }
+    }
+    best.1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shaft(ratios: &[f64]) -> Shaft<'_> {
+        Shaft {
+            ratios,
+            min_shift_rad_s: 120.0,
+            max_rad_s: 600.0,
+            max_torque_fraction: 0.9,
+            eta_gb: 0.95,
+        }
+    }
+
+    #[test]
+    fn names_round_trip_through_toml() {
+        for layout in Layout::ALL {
+            let text = format!("layout = \"{}\"\n", layout.name());
+            let p: PowertrainParams = toml::from_str(&text).unwrap();
+            assert_eq!(p.layout, layout);
+            assert_eq!(toml::to_string(&p).unwrap(), text);
+        }
+        assert_eq!(PowertrainParams::default().layout, Layout::AfterGearbox);
+        assert!(toml::from_str::<PowertrainParams>("layout = \"p3\"\n").is_err());
+    }
+
+    #[test]
+    fn after_gearbox_turns_the_motor_with_the_wheels_and_leaves_every_gear_to_the_engine() {
+        let ratios = [14.0, 8.0, 5.0, 3.5];
+        let g = Layout::AfterGearbox.gearing(&shaft(&ratios), 8.0, 30.0, 5e3, |_| panic!("not asked"));
+        assert_eq!(
+            g,
+            StepGearing {
+                w_em: 240.0,
+                gear_lo: 0,
+                gear_hi: 4
+            }
+        );
+    }
+
+    #[test]
+    fn p2_schedule_by_hand() {
+        // Constant 100 N·m shaft: at ω_wheel = 40 rad/s the gears turn the input at 560, 320, 200,
+        // 140 rad/s; full-load power 0.9·100·ω_in = 50.4, 28.8, 18, 12.6 kW at the input.
+        let ratios = [14.0, 8.0, 5.0, 3.5];
+        let s = shaft(&ratios);
+        let flat = |_: f64| 100.0;
+        let gear = |pwr_w: f64| Layout::P2.gearing(&s, 0.0, 40.0, pwr_w, flat);
+        // Light load and braking: the top gear, the motor at the top gear's input speed.
+        assert_eq!(
+            gear(1e3),
+            StepGearing {
+                w_em: 140.0,
+                gear_lo: 3,
+                gear_hi: 4
+            }
+        );
+        assert_eq!(gear(-2e4).gear_lo, 3);
+        // 12.6 kW at the input is the top gear's edge (wheel 12.6·0.95 kW); just above: third.
+        assert_eq!(gear(12_600.0 * 0.95 * (1.0 - 1e-9)).gear_lo, 3);
+        assert_eq!(gear(12_600.0 * 0.95 * (1.0 + 1e-9)).gear_lo, 2);
+        assert_eq!(gear(20e3 * 0.95).gear_lo, 1);
+        // Beyond every gear's full load: the gear with the most power (first, 560 rad/s).
+        assert_eq!(gear(60e3).gear_lo, 0);
+        // Over-speed: at 50 rad/s first gear turns 700 > 600 rad/s and is never chosen.
+        assert_eq!(Layout::P2.gearing(&s, 0.0, 50.0, 60e3, flat).gear_lo, 1);
+        // Below the shift speed in every gear (ω_wheel = 5: 70 … 17.5 rad/s): first gear.
+        let g = Layout::P2.gearing(&s, 0.0, 5.0, 1e3, flat);
+        assert_eq!((g.gear_lo, g.w_em), (0, 70.0));
+        // Standing: first gear, the motor at rest.
+        assert_eq!(Layout::P2.gearing(&s, 0.0, 0.0, 0.0, flat).w_em, 0.0);
+    }
+}
