@@ -14,7 +14,10 @@
 //!   driving: the engine is declutched and does not turn (no drag, no fuel unless the controller keeps
 //!   it on, when it idles declutched). One shaft carries both machines, so the gear is that of the
 //!   shift schedule ([`shift_schedule_gear`]) on the whole traction demand and the combined full-load
-//!   torque of the shaft, whichever machine serves; the engine runs in that gear or not at all.
+//!   torque of the shaft, whichever machine serves; the engine runs in that gear or not at all. When
+//!   braking or coasting the gearbox shifts down for regeneration ([`regen_gear`]): the gear in which
+//!   the motor's generating limit absorbs the most power (production P2 gearboxes do; held in the top
+//!   gear, a motor sized for the engine's speeds sits below its base speed and recovers less).
 //!
 //! Adding a layout: a variant here, its arm in [`Layout::gearing`] (the motor speed, the motor's
 //! driveline efficiency, the engine's gears) and its tests (`tests/layout.rs`); the controllers, the
@@ -89,7 +92,8 @@ pub(crate) struct Shaft<'a> {
 
 impl Layout {
     /// The step's gearing at wheel speed `w_wheel` and wheel demand `pwr_dem_w`: `g_r` the motor's
-    /// own reduction (after-gearbox), `full_load_nm(ω)` the shaft's combined full-load torque (P2).
+    /// own reduction (after-gearbox); for P2 `full_load_nm(ω)` the shaft's combined full-load torque
+    /// (traction) and `gen_limit_nm(ω)` the motor's generating torque limit, ≥ 0 (braking).
     #[inline(always)]
     pub(crate) fn gearing(
         self,
@@ -98,6 +102,7 @@ impl Layout {
         w_wheel: f64,
         pwr_dem_w: f64,
         full_load_nm: impl Fn(f64) -> f64,
+        gen_limit_nm: impl Fn(f64) -> f64,
     ) -> StepGearing {
         match self {
             Layout::AfterGearbox => StepGearing {
@@ -106,7 +111,11 @@ impl Layout {
                 gear_hi: shaft.ratios.len(),
             },
             Layout::P2 => {
-                let k = shift_schedule_gear(shaft, w_wheel, pwr_dem_w, full_load_nm);
+                let k = if pwr_dem_w > 0.0 {
+                    shift_schedule_gear(shaft, w_wheel, pwr_dem_w, full_load_nm)
+                } else {
+                    regen_gear(shaft, w_wheel, gen_limit_nm)
+                };
                 StepGearing {
                     w_em: w_wheel * shaft.ratios[k],
                     gear_lo: k,
@@ -117,8 +126,27 @@ impl Layout {
     }
 }
 
-/// The shift schedule of a shaft that carries both machines (P2): the gear rule of
-/// [`crate::transmission`] applied to the whole traction demand `max(P_dem, 0)/η_gb` at the gearbox
+/// The gear of a P2 shaft when braking or coasting: the one whose input speed `ω_in ≤ ω_max` lets the
+/// motor's generating limit absorb the most, `T_gen(ω_in)·ω_in`; of equal ones the highest (above
+/// the motor's base speed every gear absorbs its rated power: the motor turns slowest). Standing:
+/// the top gear (the motor at rest in any).
+pub(crate) fn regen_gear(shaft: &Shaft<'_>, w_wheel: f64, gen_limit_nm: impl Fn(f64) -> f64) -> usize {
+    let n = shaft.ratios.len();
+    let mut best = (0.0, n - 1);
+    for k in (0..n).rev() {
+        let w_in = w_wheel * shaft.ratios[k];
+        if w_in <= shaft.max_rad_s {
+            let pwr_w = gen_limit_nm(w_in) * w_in;
+            if pwr_w > best.0 {
+                best = (pwr_w, k);
+            }
+        }
+    }
+    best.1
+}
+
+/// The shift schedule of a shaft that carries both machines (P2) in traction: the gear rule of
+/// [`crate::transmission`] applied to the whole traction demand `P_dem/η_gb` at the gearbox
 /// input and the combined full-load torque `full_load_nm(ω_in)` (engine at `max(ω_in, ω_idle)` plus
 /// motor): the highest gear with `ω_min ≤ ω_in ≤ ω_max` and `P_in/ω_in ≤ f·T_full(ω_in)`; if none
 /// qualifies, the gear within `ω_max` whose full-load power `T_full·ω_in` is largest (first gear
@@ -130,7 +158,7 @@ pub(crate) fn shift_schedule_gear(
     full_load_nm: impl Fn(f64) -> f64,
 ) -> usize {
     let n = shaft.ratios.len();
-    let pwr_in_w = pwr_dem_w.max(0.0) / shaft.eta_gb;
+    let pwr_in_w = pwr_dem_w / shaft.eta_gb;
     for k in (0..n).rev() {
         let w_in = w_wheel * shaft.ratios[k];
         if w_in >= shaft.min_shift_rad_s
@@ -167,6 +195,18 @@ mod tests {
         }
     }
 
+    fn not_asked(_: f64) -> f64 {
+        panic!("not asked")
+    }
+
+    fn gearing(w_em: f64, k: usize) -> StepGearing {
+        StepGearing {
+            w_em,
+            gear_lo: k,
+            gear_hi: k + 1,
+        }
+    }
+
     #[test]
     fn names_round_trip_through_toml() {
         for layout in Layout::ALL {
@@ -182,15 +222,13 @@ mod tests {
     #[test]
     fn after_gearbox_turns_the_motor_with_the_wheels_and_leaves_every_gear_to_the_engine() {
         let ratios = [14.0, 8.0, 5.0, 3.5];
-        let g = Layout::AfterGearbox.gearing(&shaft(&ratios), 8.0, 30.0, 5e3, |_| panic!("not asked"));
-        assert_eq!(
-            g,
-            StepGearing {
-                w_em: 240.0,
-                gear_lo: 0,
-                gear_hi: 4
-            }
-        );
+        let g = Layout::AfterGearbox.gearing(&shaft(&ratios), 8.0, 30.0, 5e3, not_asked, not_asked);
+        let want = StepGearing {
+            w_em: 240.0,
+            gear_lo: 0,
+            gear_hi: 4,
+        };
+        assert_eq!(g, want);
     }
 
     #[test]
@@ -200,17 +238,10 @@ mod tests {
         let ratios = [14.0, 8.0, 5.0, 3.5];
         let s = shaft(&ratios);
         let flat = |_: f64| 100.0;
-        let gear = |pwr_w: f64| Layout::P2.gearing(&s, 0.0, 40.0, pwr_w, flat);
-        // Light load and braking: the top gear, the motor at the top gear's input speed.
-        assert_eq!(
-            gear(1e3),
-            StepGearing {
-                w_em: 140.0,
-                gear_lo: 3,
-                gear_hi: 4
-            }
-        );
-        assert_eq!(gear(-2e4).gear_lo, 3);
+        let at = |w_wheel: f64, pwr_w: f64| Layout::P2.gearing(&s, 0.0, w_wheel, pwr_w, flat, not_asked);
+        let gear = |pwr_w: f64| at(40.0, pwr_w);
+        // Light load: the top gear, the motor at the top gear's input speed.
+        assert_eq!(gear(1e3), gearing(140.0, 3));
         // 12.6 kW at the input is the top gear's edge (wheel 12.6·0.95 kW); just above: third.
         assert_eq!(gear(12_600.0 * 0.95 * (1.0 - 1e-9)).gear_lo, 3);
         assert_eq!(gear(12_600.0 * 0.95 * (1.0 + 1e-9)).gear_lo, 2);
@@ -218,11 +249,29 @@ mod tests {
         // Beyond every gear's full load: the gear with the most power (first, 560 rad/s).
         assert_eq!(gear(60e3).gear_lo, 0);
         // Over-speed: at 50 rad/s first gear turns 700 > 600 rad/s and is never chosen.
-        assert_eq!(Layout::P2.gearing(&s, 0.0, 50.0, 60e3, flat).gear_lo, 1);
+        assert_eq!(at(50.0, 60e3).gear_lo, 1);
         // Below the shift speed in every gear (ω_wheel = 5: 70 … 17.5 rad/s): first gear.
-        let g = Layout::P2.gearing(&s, 0.0, 5.0, 1e3, flat);
-        assert_eq!((g.gear_lo, g.w_em), (0, 70.0));
-        // Standing: first gear, the motor at rest.
-        assert_eq!(Layout::P2.gearing(&s, 0.0, 0.0, 0.0, flat).w_em, 0.0);
+        assert_eq!(at(5.0, 1e3), gearing(70.0, 0));
+    }
+
+    #[test]
+    fn p2_braking_shifts_down_to_the_gear_that_regenerates_most() {
+        // A motor with 100 N·m up to its base speed of 250 rad/s, then 25 kW: at ω_wheel = 40 rad/s
+        // the gears turn it at 500, 320, 200, 140 rad/s and absorb 25, 25, 20, 14 kW: of the two
+        // best the higher, second gear.
+        let ratios = [12.5, 8.0, 5.0, 3.5];
+        let s = shaft(&ratios);
+        let gen = |w: f64| if w <= 250.0 { 100.0 } else { 25e3 / w };
+        let brake = |w_wheel: f64, pwr_w: f64| Layout::P2.gearing(&s, 0.0, w_wheel, pwr_w, not_asked, gen);
+        assert_eq!(brake(40.0, -1e4), gearing(320.0, 1));
+        // Coasting (zero demand) shifts the same way.
+        assert_eq!(brake(40.0, 0.0).gear_lo, 1);
+        // At ω_wheel = 10 rad/s (125 … 35 rad/s) every gear is below base speed: the fastest, first.
+        assert_eq!(brake(10.0, -1e3).gear_lo, 0);
+        // First gear over the shaft's top speed (ω_wheel = 50: 625 rad/s) is not used; second and
+        // third (400, 250 rad/s) absorb 25 kW each: third.
+        assert_eq!(brake(50.0, -1e3).gear_lo, 2);
+        // Standing: the top gear, the motor at rest.
+        assert_eq!(brake(0.0, 0.0), gearing(0.0, 3));
     }
 }

@@ -371,7 +371,7 @@ impl<'a> Powertrain<'a> {
 
     /// The step's gearing by the layout: the motor's speed and the gears the engine may use at
     /// wheel speed `w_wheel` and wheel demand `pwr_dem_w` ([`Layout::gearing`]; P2: the shift
-    /// schedule on the shaft's combined full-load torque).
+    /// schedule on the shaft's combined full-load torque, and the regenerative downshift).
     #[inline(always)]
     pub(crate) fn gearing(&self, w_wheel: f64, pwr_dem_w: f64) -> StepGearing {
         let shaft = Shaft {
@@ -381,14 +381,27 @@ impl<'a> Powertrain<'a> {
             max_torque_fraction: self.tx.max_torque_fraction,
             eta_gb: self.eta_gb,
         };
-        self.layout.gearing(&shaft, self.g_r, w_wheel, pwr_dem_w, |w_in| {
-            let trq_em_nm = if self.motor_on(w_in) {
-                self.motor.max_torque_nm(w_in)
-            } else {
-                0.0
-            };
-            self.engine.max_torque_nm(fmax(w_in, self.idle_rad_s)) + trq_em_nm
-        })
+        self.layout.gearing(
+            &shaft,
+            self.g_r,
+            w_wheel,
+            pwr_dem_w,
+            |w_in| {
+                let trq_em_nm = if self.motor_on(w_in) {
+                    self.motor.max_torque_nm(w_in)
+                } else {
+                    0.0
+                };
+                self.engine.max_torque_nm(fmax(w_in, self.idle_rad_s)) + trq_em_nm
+            },
+            |w_in| {
+                if self.motor_on(w_in) {
+                    -self.motor.max_gen_torque_nm(w_in)
+                } else {
+                    0.0
+                }
+            },
+        )
     }
 
     /// True when the motor can turn at `w_em` (and the vehicle moves).

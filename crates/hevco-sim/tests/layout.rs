@@ -46,9 +46,10 @@ fn assert_books_balance(run: &SimResult, what: &str) {
     );
 }
 
-/// The shift schedule of the P2 layout written out (layout.rs docs): the highest gear with
-/// `ω_min ≤ ω_in ≤ ω_max` and `max(P, 0)/η_gb ≤ f·(T_ice(max(ω_in, ω_idle)) + T_em(ω_in))·ω_in`,
-/// else the gear within `ω_max` with the most full-load power.
+/// The shift schedule of the P2 layout written out (layout.rs docs): in traction the highest gear
+/// with `ω_min ≤ ω_in ≤ ω_max` and `P/η_gb ≤ f·(T_ice(max(ω_in, ω_idle)) + T_em(ω_in))·ω_in`, else the
+/// gear within `ω_max` with the most full-load power; braking or coasting, the gear within `ω_max`
+/// in which the motor's generating limit absorbs the most (the highest of equal ones).
 fn schedule_gear(v: &Vehicle, w_wheel: f64, pwr_w: f64) -> usize {
     let tx = &v.config.transmission;
     let (idle, w_max) = (
@@ -65,7 +66,23 @@ fn schedule_gear(v: &Vehicle, w_wheel: f64, pwr_w: f64) -> usize {
     };
     let w_in = |k: usize| w_wheel * tx.overall_ratio(k);
     let n = tx.gear_ratios.len();
-    let p_in = pwr_w.max(0.0) / tx.gearbox_efficiency;
+    if pwr_w <= 0.0 {
+        let gen = |w: f64| {
+            if w > 0.0 && w <= v.motor.max_speed_rad_s() {
+                -v.motor.max_gen_torque_nm(w) * w
+            } else {
+                0.0
+            }
+        };
+        let mut best = (0.0, n - 1);
+        for k in (0..n).rev().filter(|&k| w_in(k) <= w_max) {
+            if gen(w_in(k)) > best.0 {
+                best = (gen(w_in(k)), k);
+            }
+        }
+        return best.1;
+    }
+    let p_in = pwr_w / tx.gearbox_efficiency;
     if let Some(k) = (0..n).rev().find(|&k| {
         w_in(k) >= tx.min_shift_speed_rad_s
             && w_in(k) <= w_max

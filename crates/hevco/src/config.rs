@@ -46,8 +46,8 @@ use hevco_sim::battery::CellParams;
 use hevco_sim::cost::CostParams;
 use hevco_sim::ems::EmsParams;
 use hevco_sim::error::SimError;
-use hevco_sim::sim::ConstraintLimits;
 use hevco_sim::layout::PowertrainParams;
+use hevco_sim::sim::ConstraintLimits;
 use hevco_sim::transmission::TransmissionParams;
 use hevco_sim::vehicle::{BodyParams, ConverterParams, Design, EngineOpsParams, VehicleConfig};
 

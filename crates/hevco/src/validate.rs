@@ -11,13 +11,16 @@
 //! specific power (above [`Technology::turbo_kw_per_l`] a turbocharged DI engine, else an Atkinson DI
 //! engine); the top gear's overall ratio from the N/V ratio (engine rpm per mph in top gear) and the
 //! tyre radius, the final drive from `axle_ratio`, the lower gears from [`Technology::gear_steps`]; the
-//! motor on its own reduction, reaching its top speed at [`Technology::motor_top_speed_kmh`].
+//! layout [`Technology::layout`]: P2 by default (these cars' motor sits between the engine's clutch and
+//! the gearbox, sharing its ratios), or the motor on its own reduction (`after-gearbox`), reaching its
+//! top speed at [`Technology::motor_top_speed_kmh`].
 
 use hevco_sim::battery::CellParams;
 use hevco_sim::control::StrategyConfig;
 use hevco_sim::cycles;
 use hevco_sim::ems::{EmsParams, Formulation};
 use hevco_sim::error::SimError;
+use hevco_sim::layout::Layout;
 use hevco_sim::maps::{CellTechnology, EngineTechnology, MotorTechnology};
 use hevco_sim::road_load::{RoadLoad, RoadLoadUnits, KG_PER_LB, MPS_PER_MPH};
 use hevco_sim::sim::{SimOptions, SimResult, Trace};
@@ -66,9 +69,13 @@ pub struct Technology {
     pub gear_steps: Vec<f64>,
     /// Efficiency of gearbox and final drive.
     pub gearbox_efficiency: f64,
-    /// Efficiency of the motor's reduction.
+    /// Where the motor sits (`p2`, the default: these cars' layout; `after-gearbox`: on its own
+    /// reduction, the paper's).
+    pub layout: Layout,
+    /// Efficiency of the motor's reduction (`after-gearbox` only).
     pub motor_reduction_efficiency: f64,
-    /// Vehicle speed at which the motor reaches its top speed, km/h (sets its reduction).
+    /// Vehicle speed at which the motor reaches its top speed, km/h (sets its reduction;
+    /// `after-gearbox` only).
     pub motor_top_speed_kmh: f64,
     /// Rotational inertia coefficient C_J on the dynamometer (driven axle, driveline, machines).
     pub rotational_inertia_coefficient: f64,
@@ -106,6 +113,7 @@ impl Default for Technology {
             tyre_radius_m: 0.317,
             gear_steps: six_speed.iter().map(|g| g / six_speed[5]).collect(),
             gearbox_efficiency: 0.96,
+            layout: Layout::P2,
             motor_reduction_efficiency: 0.97,
             motor_top_speed_kmh: 190.0,
             rotational_inertia_coefficient: 1.02,
@@ -209,6 +217,7 @@ impl Technology {
         let motor_map = self.motor.parse::<MotorTechnology>()?.map();
         let w_wheel_top = self.motor_top_speed_kmh / 3.6 / self.tyre_radius_m;
         tx.motor_reduction_ratio = motor_map.max_speed_rad_s() / w_wheel_top;
+        config.powertrain.layout = self.layout;
         config.converters.aux_power_w = self.aux_power_w;
         config.converters.dcdc_efficiency = self.dcdc_efficiency;
         let engine_map = self.engine_of(row).map();
