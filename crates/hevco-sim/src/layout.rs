@@ -131,12 +131,18 @@ impl Layout {
 /// the motor's base speed every gear absorbs its rated power: the motor turns slowest). Standing:
 /// the top gear (the motor at rest in any).
 pub(crate) fn regen_gear(shaft: &Shaft<'_>, w_wheel: f64, gen_limit_nm: impl Fn(f64) -> f64) -> usize {
+    most_power_gear(shaft, w_wheel, gen_limit_nm)
+}
+
+/// The gear within `ω_max` in which `torque_nm(ω_in)·ω_in` is largest; of equal ones the highest
+/// (the top gear when every gear over-speeds or none gives power).
+fn most_power_gear(shaft: &Shaft<'_>, w_wheel: f64, torque_nm: impl Fn(f64) -> f64) -> usize {
     let n = shaft.ratios.len();
-    let mut best = (0.0, n - 1);
+    let mut best = (f64::NEG_INFINITY, n - 1);
     for k in (0..n).rev() {
         let w_in = w_wheel * shaft.ratios[k];
         if w_in <= shaft.max_rad_s {
-            let pwr_w = gen_limit_nm(w_in) * w_in;
+            let pwr_w = torque_nm(w_in) * w_in;
             if pwr_w > best.0 {
                 best = (pwr_w, k);
             }
@@ -149,8 +155,7 @@ pub(crate) fn regen_gear(shaft: &Shaft<'_>, w_wheel: f64, gen_limit_nm: impl Fn(
 /// [`crate::transmission`] applied to the whole traction demand `P_dem/η_gb` at the gearbox
 /// input and the combined full-load torque `full_load_nm(ω_in)` (engine at `max(ω_in, ω_idle)` plus
 /// motor): the highest gear with `ω_min ≤ ω_in ≤ ω_max` and `P_in/ω_in ≤ f·T_full(ω_in)`; if none
-/// qualifies, the gear within `ω_max` whose full-load power `T_full·ω_in` is largest (first gear
-/// when all over-speed cannot happen below the top gear's limit; the top gear then).
+/// qualifies, the gear within `ω_max` whose full-load power `T_full·ω_in` is largest.
 pub(crate) fn shift_schedule_gear(
     shaft: &Shaft<'_>,
     w_wheel: f64,
@@ -168,17 +173,7 @@ pub(crate) fn shift_schedule_gear(
             return k;
         }
     }
-    let mut best = (f64::NEG_INFINITY, n - 1);
-    for k in (0..n).rev() {
-        let w_in = w_wheel * shaft.ratios[k];
-        if w_in <= shaft.max_rad_s {
-            let pwr_w = full_load_nm(w_in) * w_in;
-            if pwr_w > best.0 {
-                best = (pwr_w, k);
-            }
-        }
-    }
-    best.1
+    most_power_gear(shaft, w_wheel, full_load_nm)
 }
 
 #[cfg(test)]

@@ -11,10 +11,18 @@
 //! `max_torque_fraction` of its full-load torque; if no gear qualifies, the gear that offers the most
 //! power at the wheel. This is an economy shift schedule (low speed, high load) that avoids lugging and
 //! over-speed, typical of backward-facing tools.
+//!
+//! **Final drives per gear**: a dual-clutch gearbox has two output shafts, each with its own final
+//! drive; `final_drive_ratios` (one per gear) then replaces `final_drive_ratio`, and the overall ratio
+//! of gear `k` is `G_k·G_fd,k`. **N/V** (engine rpm per vehicle speed in top gear, as certification
+//! lists give it): `n_v_rpm_per_mph` or `n_v_rpm_per_kmh`, when given, must agree within
+//! [`N_V_TOLERANCE`] with what the top gear's overall ratio and the tyre radius give,
+//! `N/V = G_top·G_fd,top / R_w · 30/π` rpm per m/s.
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::{check_efficiency, check_positive, check_range, SimError};
+use crate::road_load::MPS_PER_MPH;
 
 /// Parameters of the driveline.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -24,6 +32,16 @@ pub struct TransmissionParams {
     pub gear_ratios: Vec<f64>,
     /// Final-drive ratio of the engine path.
     pub final_drive_ratio: f64,
+    /// Final drive per gear, first gear first (a dual-clutch gearbox's two); replaces
+    /// `final_drive_ratio` when given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub final_drive_ratios: Option<Vec<f64>>,
+    /// N/V, engine rpm per mph in top gear (the EPA's figure), checked against the gearing.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub n_v_rpm_per_mph: Option<f64>,
+    /// N/V, engine rpm per km/h in top gear, checked against the gearing.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub n_v_rpm_per_kmh: Option<f64>,
     /// Efficiency of gearbox + final drive.
     pub gearbox_efficiency: f64,
     /// Fixed reduction of the motor path, `G_r` (motor speed / wheel speed).
@@ -41,6 +59,9 @@ impl Default for TransmissionParams {
         Self {
             gear_ratios: vec![3.45, 1.94, 1.29, 0.97, 0.80],
             final_drive_ratio: 3.9,
+            final_drive_ratios: None,
+            n_v_rpm_per_mph: None,
+            n_v_rpm_per_kmh: None,
             gearbox_efficiency: 0.95,
             motor_reduction_ratio: 8.0,
             motor_reduction_efficiency: 0.97,
@@ -52,6 +73,10 @@ impl Default for TransmissionParams {
 
 /// The most gears a gearbox may have (the kernel's per-gear tables are this long).
 pub const MAX_GEARS: usize = 16;
+
+/// How far a given N/V may lie from the gearing's, relative (2 %: a loaded tyre's rolling radius is
+/// known to about 1 %, and the EPA's list rounds N/V to 0.1 rpm/mph).
+pub const N_V_TOLERANCE: f64 = 0.02;
 
 impl TransmissionParams {
     /// The number of gears is 1 to [`MAX_GEARS`] (allocates only for the error).
@@ -70,17 +95,40 @@ impl TransmissionParams {
     /// Checks every field (messages name `transmission.<key>`).
     pub fn validate(&self) -> Result<(), SimError> {
         self.check_gear_count()?;
-        for (i, g) in self.gear_ratios.iter().enumerate() {
-            check_positive(&format!("transmission.gear_ratios[{i}]"), *g, "")?;
-            if i > 0 && *g >= self.gear_ratios[i - 1] {
+        check_positive("transmission.final_drive_ratio", self.final_drive_ratio, "")?;
+        if let Some(fds) = &self.final_drive_ratios {
+            if fds.len() != self.gear_ratios.len() {
                 return Err(SimError::invalid(
-                    format!("transmission.gear_ratios[{i}]"),
-                    format!("{g} after {}", self.gear_ratios[i - 1]),
-                    "decreasing ratios (first gear first)",
+                    "transmission.final_drive_ratios",
+                    format!("{} ratios", fds.len()),
+                    format!("one per gear ({} gears)", self.gear_ratios.len()),
                 ));
             }
+            for (i, fd) in fds.iter().enumerate() {
+                check_positive(&format!("transmission.final_drive_ratios[{i}]"), *fd, "")?;
+            }
         }
-        check_positive("transmission.final_drive_ratio", self.final_drive_ratio, "")?;
+        for (i, g) in self.gear_ratios.iter().enumerate() {
+            check_positive(&format!("transmission.gear_ratios[{i}]"), *g, "")?;
+            let (overall, before) = (
+                self.overall_ratio(i),
+                i.checked_sub(1).map(|j| self.overall_ratio(j)),
+            );
+            if let Some(before) = before.filter(|b| overall >= *b) {
+                return Err(match self.final_drive_ratios {
+                    None => SimError::invalid(
+                        format!("transmission.gear_ratios[{i}]"),
+                        format!("{g} after {}", self.gear_ratios[i - 1]),
+                        "decreasing ratios (first gear first)",
+                    ),
+                    Some(_) => SimError::invalid(
+                        format!("transmission.gear_ratios[{i}] × final_drive_ratios[{i}]"),
+                        format!("overall {overall} after {before}"),
+                        "decreasing overall ratios (first gear first)",
+                    ),
+                });
+            }
+        }
         check_efficiency("transmission.gearbox_efficiency", self.gearbox_efficiency)?;
         check_positive(
             "transmission.motor_reduction_ratio",
@@ -106,9 +154,63 @@ impl TransmissionParams {
         Ok(())
     }
 
-    /// Overall engine-to-wheel ratio in gear `idx` (0 = first).
+    /// Overall engine-to-wheel ratio in gear `idx` (0 = first): the gear's ratio times its final
+    /// drive.
     pub fn overall_ratio(&self, idx: usize) -> f64 {
-        self.gear_ratios[idx] * self.final_drive_ratio
+        self.gear_ratios[idx] * self.final_drive(idx)
+    }
+
+    /// The final drive of gear `idx`: its entry of `final_drive_ratios`, else `final_drive_ratio`.
+    pub fn final_drive(&self, idx: usize) -> f64 {
+        match &self.final_drive_ratios {
+            Some(fds) => fds.get(idx).copied().unwrap_or(self.final_drive_ratio),
+            None => self.final_drive_ratio,
+        }
+    }
+
+    /// N/V in top gear that the gearing gives with a tyre of radius `wheel_radius_m`, rpm per mph.
+    pub fn n_v_of_gearing_rpm_per_mph(&self, wheel_radius_m: f64) -> f64 {
+        let top = self.overall_ratio(self.gear_ratios.len() - 1);
+        top / wheel_radius_m * 30.0 / std::f64::consts::PI * MPS_PER_MPH
+    }
+
+    /// Checks a given N/V (`n_v_rpm_per_mph`, `n_v_rpm_per_kmh`) against the gearing and the tyre
+    /// radius, within [`N_V_TOLERANCE`]; the error names the key, both values and the gearing.
+    pub fn check_n_v(&self, wheel_radius_m: f64) -> Result<(), SimError> {
+        let per_mph = self.n_v_of_gearing_rpm_per_mph(wheel_radius_m);
+        let given = [
+            (
+                "transmission.n_v_rpm_per_mph",
+                self.n_v_rpm_per_mph,
+                per_mph,
+                "rpm/mph",
+            ),
+            (
+                "transmission.n_v_rpm_per_kmh",
+                self.n_v_rpm_per_kmh,
+                per_mph * 1000.0 / 1609.344,
+                "rpm/(km/h)",
+            ),
+        ];
+        for (key, value, implied, unit) in given {
+            let Some(value) = value else { continue };
+            if !(value.is_finite() && value > 0.0 && (value - implied).abs() <= N_V_TOLERANCE * implied) {
+                let top = self.gear_ratios.len() - 1;
+                return Err(SimError::invalid(
+                    key,
+                    format!("{value} {unit}"),
+                    format!(
+                        "within {} % of {implied:.2} {unit}, what the top gear's overall ratio {:.4} \
+                         ({} × final drive {}) and body.wheel_radius_m = {wheel_radius_m} m give",
+                        N_V_TOLERANCE * 100.0,
+                        self.overall_ratio(top),
+                        self.gear_ratios[top],
+                        self.final_drive(top)
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 }
 

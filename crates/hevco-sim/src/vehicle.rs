@@ -329,6 +329,7 @@ impl VehicleConfig {
     pub fn validate(&self) -> Result<(), SimError> {
         self.body.validate()?;
         self.transmission.validate()?;
+        self.transmission.check_n_v(self.body.wheel_radius_m)?;
         check_efficiency(
             "converters.inverter_efficiency",
             self.converters.inverter_efficiency,

@@ -211,6 +211,8 @@ impl Technology {
         let top_gear = overall_top / row.axle_ratio;
         let tx = &mut config.transmission;
         tx.final_drive_ratio = row.axle_ratio;
+        // Checked against the gearing when the vehicle is built (it agrees by construction here).
+        tx.n_v_rpm_per_mph = Some(row.n_v_ratio);
         tx.gear_ratios = self.gear_steps.iter().map(|s| s * top_gear).collect();
         tx.gearbox_efficiency = self.gearbox_efficiency;
         tx.motor_reduction_efficiency = self.motor_reduction_efficiency;
