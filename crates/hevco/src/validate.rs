@@ -51,7 +51,7 @@ pub struct Technology {
     /// Specific power above which an engine is taken as turbocharged, kW/L (naturally aspirated
     /// Atkinson engines make 45–55 kW/L, turbocharged DI engines 75–95).
     pub turbo_kw_per_l: f64,
-    /// Motor technology (`induction` or `pmsm`).
+    /// Motor technology (`induction`, `pmsm`, or `pmsm-p2`, the default: wound for the P2 shaft).
     pub motor: String,
     /// Battery cell technology (`paper-14ah` or `hev-power`).
     pub battery: String,
@@ -105,7 +105,7 @@ impl Default for Technology {
         let six_speed = [4.21, 2.64, 1.80, 1.39, 1.00, 0.77];
         Self {
             turbo_kw_per_l: 65.0,
-            motor: MotorTechnology::Pmsm.name().into(),
+            motor: MotorTechnology::PmsmP2.name().into(),
             battery: CellTechnology::HevPower.name().into(),
             aux_power_w: 475.0,
             start_fuel_g: 0.3,

@@ -322,6 +322,13 @@ pub(crate) const PMSM: LossMotor = LossMotor {
     loss_mech: 0.1,
 };
 
+/// Base speed of a P2 hybrid's motor, on the gearbox input shaft with the engine: 1800 rpm, from the
+/// rated power and peak torque Hyundai publishes for its TMED P2 motors (Ioniq and Niro 32 kW,
+/// 170 N·m: 1797 rpm; Sonata Hybrid 38 kW, 205 N·m: 1770 rpm; Tucson Hybrid 44.2 kW, 264 N·m:
+/// 1599 rpm). [`PMSM`]'s frame (2643 rpm base, 10 000 rpm top) is a traction motor's on its own
+/// reduction.
+pub(crate) const P2_BASE_SPEED_RAD_S: f64 = 1800.0 * std::f64::consts::PI / 30.0;
+
 /// Lowest efficiency written to the map (generating at light load, where the losses exceed the input).
 pub(crate) const EM_EFFICIENCY_FLOOR: f64 = 0.5;
 /// Placeholder efficiency at zero speed or zero torque, where η = P_out/P_in is undefined (ADVISOR's 0.7).
@@ -334,6 +341,28 @@ const EM_N_TORQUE: usize = 41;
 const EM_N_LIMIT: usize = 101;
 
 impl LossMotor {
+    /// The same machine wound for base speed `base_rad_s` at the same rated power: every speed
+    /// scaled by `s = ω_b'/ω_b` (top speed too), the peak torque by `1/s`, and the loss coefficients
+    /// so that the losses at corresponding points (`ω' = s·ω`, `T' = T/s`, the same power) are the
+    /// same: `k_v' = s·k_v`, `k_c' = s²·k_c`, `k_i' = k_i/s^1.5`, `k_m' = k_m/s` (the efficiency map
+    /// is the original's with its speed axis scaled).
+    pub(crate) fn rewound(&self, name: &'static str, label: &'static str, base_rad_s: f64) -> LossMotor {
+        let s = base_rad_s / self.base_speed_rad_s();
+        LossMotor {
+            name,
+            label,
+            rated_power_w: self.rated_power_w,
+            peak_torque_nm: self.peak_torque_nm / s,
+            max_speed_rad_s: self.max_speed_rad_s * s,
+            loss_const_w: self.loss_const_w,
+            loss_inverter_w_per_nm: self.loss_inverter_w_per_nm * s,
+            loss_copper_w_per_nm2: self.loss_copper_w_per_nm2 * s * s,
+            field_weakening_exp: self.field_weakening_exp,
+            loss_iron: self.loss_iron / s.powf(1.5),
+            loss_mech: self.loss_mech / s,
+        }
+    }
+
     /// Base speed ω_b = P_em / T_pk, rad/s.
     pub(crate) fn base_speed_rad_s(&self) -> f64 {
         self.rated_power_w / self.peak_torque_nm

@@ -68,26 +68,38 @@ pub enum MotorTechnology {
     Induction,
     /// An interior permanent-magnet synchronous motor, as production hybrids use.
     Pmsm,
+    /// The same IPM motor wound for a P2 hybrid's gearbox input shaft (base speed 1800 rpm,
+    /// `model::P2_BASE_SPEED_RAD_S`).
+    PmsmP2,
 }
 
 impl MotorTechnology {
     /// Every motor technology.
-    pub const ALL: [MotorTechnology; 2] = [Self::Induction, Self::Pmsm];
+    pub const ALL: [MotorTechnology; 3] = [Self::Induction, Self::Pmsm, Self::PmsmP2];
 
     /// The name used in `[maps] motor`.
     pub fn name(self) -> &'static str {
         match self {
             Self::Induction => "induction",
             Self::Pmsm => "pmsm",
+            Self::PmsmP2 => "pmsm-p2",
         }
     }
 
     /// The technology's map (built once and shared).
     pub fn map(self) -> Arc<MotorMap> {
-        static MAPS: [OnceLock<Arc<MotorMap>>; 2] = [OnceLock::new(), OnceLock::new()];
+        static MAPS: [OnceLock<Arc<MotorMap>>; 3] = [OnceLock::new(), OnceLock::new(), OnceLock::new()];
         let (idx, model) = match self {
-            Self::Induction => (0, &model::INDUCTION_AC75),
-            Self::Pmsm => (1, &model::PMSM),
+            Self::Induction => (0, model::INDUCTION_AC75),
+            Self::Pmsm => (1, model::PMSM),
+            Self::PmsmP2 => (
+                2,
+                model::PMSM.rewound(
+                    "hevco-ipmsm-p2",
+                    "P2 IPM synchronous motor",
+                    model::P2_BASE_SPEED_RAD_S,
+                ),
+            ),
         };
         MAPS[idx]
             .get_or_init(|| {
@@ -187,7 +199,7 @@ impl std::str::FromStr for MotorTechnology {
         Self::ALL
             .into_iter()
             .find(|t| t.name() == text)
-            .ok_or_else(|| SimError::invalid("motor technology", text, "one of induction, pmsm"))
+            .ok_or_else(|| SimError::invalid("motor technology", text, "one of induction, pmsm, pmsm-p2"))
     }
 }
 
@@ -300,6 +312,29 @@ mod tests {
             }
         }
         assert!(peak > 0.947 && peak < 0.97, "{peak}");
+    }
+
+    #[test]
+    fn the_p2_motor_is_the_pmsm_with_its_speed_axis_scaled_to_an_1800_rpm_base() {
+        let (pm, p2) = (MotorTechnology::Pmsm.map(), MotorTechnology::PmsmP2.map());
+        let s = model::P2_BASE_SPEED_RAD_S / model::PMSM.base_speed_rad_s();
+        assert!((p2.max_speed_rad_s() - s * pm.max_speed_rad_s()).abs() < 1e-9);
+        // Sized to 32 kW (the Ioniq's): the peak torque of a 1800 rpm base, 32 kW / 188.5 rad/s.
+        let (a, b) = (Motor::new(pm, 32.0).unwrap(), Motor::new(p2, 32.0).unwrap());
+        assert!((b.max_torque_nm(50.0) - 32e3 / model::P2_BASE_SPEED_RAD_S).abs() < 1e-6);
+        // The same efficiency at corresponding points (speed × s, torque / s), within the maps'
+        // interpolation on their own grids (the grid points correspond too).
+        for w in [50.0, 150.0, 300.0, 600.0, 900.0] {
+            for frac in [-0.8, -0.3, 0.2, 0.5, 0.9] {
+                let t = frac * a.max_torque_nm(w);
+                let (ea, eb) = (a.efficiency(w, t), b.efficiency(s * w, t / s));
+                assert!((ea - eb).abs() < 1e-9, "{w} rad/s, {t} N·m: {ea} vs {eb}");
+            }
+        }
+        assert_eq!(
+            "pmsm-p2".parse::<MotorTechnology>().unwrap(),
+            MotorTechnology::PmsmP2
+        );
     }
 
     #[test]
