@@ -70,6 +70,14 @@ impl PowertrainParams {
 pub(crate) struct StepGearing {
     /// Motor speed, rad/s.
     pub(crate) w_em: f64,
+    /// A generating motor's shaft power per W of its wheel power (`shaft = wheel · gen_in`), and its
+    /// inverse `gen_out` (`wheel = shaft · gen_out`): after the gearbox `η_red` (its own reduction,
+    /// wheel to motor); on a P2 shaft the direction of the gearbox's *net* flow decides: braking `η_gb`,
+    /// but in traction `1/η_gb`, since the power the motor takes from the engine on the shared shaft
+    /// never passes the gearbox (the engine's wheel power, shaft/η_gb, counts the loss of what it
+    /// does not send through), so that both machines' losses add up to the net flow's.
+    pub(crate) gen_in: f64,
+    pub(crate) gen_out: f64,
     /// First gear index the engine may use (0 = first gear).
     pub(crate) gear_lo: usize,
     /// One past the last gear index the engine may use.
@@ -88,6 +96,9 @@ pub(crate) struct Shaft<'a> {
     pub(crate) max_torque_fraction: f64,
     /// Gearbox efficiency.
     pub(crate) eta_gb: f64,
+    /// The motor's driveline efficiency (its reduction's; P2: the gearbox's) and its inverse.
+    pub(crate) eta_motor: f64,
+    pub(crate) inv_eta_motor: f64,
 }
 
 impl Layout {
@@ -107,17 +118,27 @@ impl Layout {
         match self {
             Layout::AfterGearbox => StepGearing {
                 w_em: w_wheel * g_r,
+                gen_in: shaft.eta_motor,
+                gen_out: shaft.inv_eta_motor,
                 gear_lo: 0,
                 gear_hi: shaft.ratios.len(),
             },
             Layout::P2 => {
-                let k = if pwr_dem_w > 0.0 {
+                let traction = pwr_dem_w > 0.0;
+                let k = if traction {
                     shift_schedule_gear(shaft, w_wheel, pwr_dem_w, full_load_nm)
                 } else {
                     regen_gear(shaft, w_wheel, gen_limit_nm)
                 };
+                let (gen_in, gen_out) = if traction {
+                    (shaft.inv_eta_motor, shaft.eta_motor)
+                } else {
+                    (shaft.eta_motor, shaft.inv_eta_motor)
+                };
                 StepGearing {
                     w_em: w_wheel * shaft.ratios[k],
+                    gen_in,
+                    gen_out,
                     gear_lo: k,
                     gear_hi: k + 1,
                 }
@@ -187,6 +208,8 @@ mod tests {
             max_rad_s: 600.0,
             max_torque_fraction: 0.9,
             eta_gb: 0.95,
+            eta_motor: 0.95,
+            inv_eta_motor: 1.0 / 0.95,
         }
     }
 
@@ -194,9 +217,18 @@ mod tests {
         panic!("not asked")
     }
 
-    fn gearing(w_em: f64, k: usize) -> StepGearing {
+    /// A P2 step's gearing in gear `k`: in traction a generating motor takes its power from the
+    /// engine before the gearbox (`gen_in = 1/η`), braking from the wheels through it (`η`).
+    fn gearing(w_em: f64, k: usize, traction: bool) -> StepGearing {
+        let (gen_in, gen_out) = if traction {
+            (1.0 / 0.95, 0.95)
+        } else {
+            (0.95, 1.0 / 0.95)
+        };
         StepGearing {
             w_em,
+            gen_in,
+            gen_out,
             gear_lo: k,
             gear_hi: k + 1,
         }
@@ -220,6 +252,8 @@ mod tests {
         let g = Layout::AfterGearbox.gearing(&shaft(&ratios), 8.0, 30.0, 5e3, not_asked, not_asked);
         let want = StepGearing {
             w_em: 240.0,
+            gen_in: 0.95,
+            gen_out: 1.0 / 0.95,
             gear_lo: 0,
             gear_hi: 4,
         };
@@ -236,7 +270,7 @@ mod tests {
         let at = |w_wheel: f64, pwr_w: f64| Layout::P2.gearing(&s, 0.0, w_wheel, pwr_w, flat, not_asked);
         let gear = |pwr_w: f64| at(40.0, pwr_w);
         // Light load: the top gear, the motor at the top gear's input speed.
-        assert_eq!(gear(1e3), gearing(140.0, 3));
+        assert_eq!(gear(1e3), gearing(140.0, 3, true));
         // 12.6 kW at the input is the top gear's edge (wheel 12.6·0.95 kW); just above: third.
         assert_eq!(gear(12_600.0 * 0.95 * (1.0 - 1e-9)).gear_lo, 3);
         assert_eq!(gear(12_600.0 * 0.95 * (1.0 + 1e-9)).gear_lo, 2);
@@ -246,7 +280,7 @@ mod tests {
         // Over-speed: at 50 rad/s first gear turns 700 > 600 rad/s and is never chosen.
         assert_eq!(at(50.0, 60e3).gear_lo, 1);
         // Below the shift speed in every gear (ω_wheel = 5: 70 … 17.5 rad/s): first gear.
-        assert_eq!(at(5.0, 1e3), gearing(70.0, 0));
+        assert_eq!(at(5.0, 1e3), gearing(70.0, 0, true));
     }
 
     #[test]
@@ -258,7 +292,7 @@ mod tests {
         let s = shaft(&ratios);
         let gen = |w: f64| if w <= 250.0 { 100.0 } else { 25e3 / w };
         let brake = |w_wheel: f64, pwr_w: f64| Layout::P2.gearing(&s, 0.0, w_wheel, pwr_w, not_asked, gen);
-        assert_eq!(brake(40.0, -1e4), gearing(320.0, 1));
+        assert_eq!(brake(40.0, -1e4), gearing(320.0, 1, false));
         // Coasting (zero demand) shifts the same way.
         assert_eq!(brake(40.0, 0.0).gear_lo, 1);
         // At ω_wheel = 10 rad/s (125 … 35 rad/s) every gear is below base speed: the fastest, first.
@@ -267,6 +301,6 @@ mod tests {
         // third (400, 250 rad/s) absorb 25 kW each: third.
         assert_eq!(brake(50.0, -1e3).gear_lo, 2);
         // Standing: the top gear, the motor at rest.
-        assert_eq!(brake(0.0, 0.0), gearing(0.0, 3));
+        assert_eq!(brake(0.0, 0.0), gearing(0.0, 3, false));
     }
 }

@@ -380,6 +380,8 @@ impl<'a> Powertrain<'a> {
             max_rad_s: self.ice_max_rad_s,
             max_torque_fraction: self.tx.max_torque_fraction,
             eta_gb: self.eta_gb,
+            eta_motor: self.eta_red,
+            inv_eta_motor: self.inv_eta_red,
         };
         self.layout.gearing(
             &shaft,
@@ -491,10 +493,12 @@ impl<'a> Powertrain<'a> {
         }
     }
 
-    /// Motor chain for a motor wheel power `pwr_em_w != 0` at motor speed `w_em` (located on the map).
+    /// Motor chain for a motor wheel power `pwr_em_w != 0` in the step's gearing (motor speed `w_em`,
+    /// located on the map: `loc_em`; a generating motor's shaft power `gen_in` × its wheel power).
     #[inline(always)]
-    pub(crate) fn motor_point(&self, w_em: f64, loc_em: (usize, f64), pwr_em_w: f64) -> MotorPoint {
-        let pwr_shaft_w = input_power_fast_w(pwr_em_w, self.eta_red, self.inv_eta_red);
+    pub(crate) fn motor_point(&self, g: &StepGearing, loc_em: (usize, f64), pwr_em_w: f64) -> MotorPoint {
+        let w_em = g.w_em;
+        let pwr_shaft_w = input_power_fast_w(pwr_em_w, g.gen_in, self.inv_eta_red);
         let trq_em = pwr_shaft_w / w_em;
         let pwr_elec_w = self.motor.elec_power_located_w(w_em, loc_em, trq_em);
         let pwr_inv_dc_w = input_power_fast_w(pwr_elec_w, self.eta_inv, self.inv_eta_inv);
@@ -515,7 +519,8 @@ impl<'a> Powertrain<'a> {
     /// The motor's wheel-power limits from its torque limits alone (no pack limit), W: (min ≤ 0,
     /// max ≥ 0); zero when the motor cannot turn.
     #[inline]
-    pub(crate) fn motor_torque_limits_w(&self, w_em: f64) -> (f64, f64) {
+    pub(crate) fn motor_torque_limits_w(&self, g: &StepGearing) -> (f64, f64) {
+        let w_em = g.w_em;
         if !self.motor_on(w_em) {
             return (0.0, 0.0);
         }
@@ -524,11 +529,8 @@ impl<'a> Powertrain<'a> {
             self.eta_red,
             self.inv_eta_red,
         );
-        let pwr_min_w = output_power_fast_w(
-            self.motor.max_gen_torque_nm(w_em) * w_em,
-            self.eta_red,
-            self.inv_eta_red,
-        );
+        let pwr_min_w =
+            output_power_fast_w(self.motor.max_gen_torque_nm(w_em) * w_em, self.eta_red, g.gen_out);
         (pwr_min_w, pwr_max_w)
     }
 }

@@ -61,6 +61,8 @@ pub(crate) struct StepContext<'s, 'a> {
     /// Pack (cell) state at the start of the step.
     pub(crate) st: crate::battery::CellState,
     pub(crate) w_em: f64,
+    /// The step's gearing by the layout (motor speed `w_em`, a generating motor's conversion).
+    pub(crate) gearing: crate::layout::StepGearing,
     pub(crate) loc_em: (usize, f64),
     pub(crate) em_on: bool,
     /// The pack's limits, filled before the step when the policy asks for them
@@ -129,7 +131,7 @@ impl StepContext<'_, '_> {
                 pwr_shaft_w
             }
         };
-        output_power_fast_w(pwr_shaft_w, pt.eta_red, pt.inv_eta_red)
+        output_power_fast_w(pwr_shaft_w, pt.eta_red, self.gearing.gen_out)
     }
 
     /// Generating limit at the wheel (wheel → shaft → motor → inverter → bus → pack), see
@@ -159,7 +161,7 @@ impl StepContext<'_, '_> {
                 pwr_shaft_w
             }
         };
-        output_power_fast_w(pwr_shaft_w, pt.eta_red, pt.inv_eta_red)
+        output_power_fast_w(pwr_shaft_w, pt.eta_red, self.gearing.gen_out)
     }
 
     // Bounds without the efficiency lookups: every interpolated η lies in [η_lo, η_hi] (the grid's

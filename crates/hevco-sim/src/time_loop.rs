@@ -230,6 +230,7 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
             step,
             st,
             w_em,
+            gearing,
             loc_em,
             em_on: pt.motor_on(w_em),
             cell_lim,
@@ -292,7 +293,7 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
         // Motor path, then the bus through the DC-DC to the pack.
         let mut motor_point = MotorPoint::OFF;
         if pwr_em_w != 0.0 {
-            motor_point = pt.motor_point(w_em, loc_em, pwr_em_w);
+            motor_point = pt.motor_point(&gearing, loc_em, pwr_em_w);
             books.add_motor(&motor_point.flows(pwr_em_w), dt);
         }
         let pwr_inv_dc_w = motor_point.pwr_inv_dc_w;

@@ -106,11 +106,11 @@ fn schedule_gear(v: &Vehicle, w_wheel: f64, pwr_w: f64) -> usize {
 
 /// Checks every step of a P2 run against the kinematics; returns (steps with the motor, with the
 /// engine, electric-only with the motor).
-fn check_p2_kinematics(v: &Vehicle, demand: &WheelDemand, run: &SimResult) -> (usize, usize, usize) {
+fn check_p2_kinematics(v: &Vehicle, demand: &WheelDemand, run: &SimResult) -> (usize, usize, usize, usize) {
     let tx = &v.config.transmission;
     let tr = run.trace.as_ref().expect("trace");
     let idle = v.engine.map().idle_speed_rad_s();
-    let (mut n_em, mut n_ice, mut n_ev) = (0, 0, 0);
+    let (mut n_em, mut n_ice, mut n_ev, mut n_charge) = (0, 0, 0, 0);
     for (i, step) in demand.steps.iter().enumerate() {
         let w_wheel = step.spd_wheel_rad_s;
         let k = schedule_gear(v, w_wheel, step.pwr_wheel_w);
@@ -125,10 +125,18 @@ fn check_p2_kinematics(v: &Vehicle, demand: &WheelDemand, run: &SimResult) -> (u
             assert_eq!(tr.spd_ice_rad_s[i], 0.0, "step {i}: engine off turns");
         }
         if tr.pwr_em_w[i] != 0.0 {
-            // The motor's shaft power is its wheel power through the gearbox (β convention), at the
-            // gearbox input speed: T_em·ω_in.
+            // The motor's shaft power, at the gearbox input speed (T_em·ω_in), is its wheel power
+            // through the gearbox in the direction of the gearbox's net flow: braking ×η, in traction
+            // ÷η also when it generates (it takes its power from the engine on the shared shaft, and
+            // the engine's wheel power ÷η counts only the loss of what passes the gearbox: together
+            // (P_ice + P_em)/η, the net flow's loss).
             n_em += 1;
-            let pwr_shaft_w = input_power_w(tr.pwr_em_w[i], tx.gearbox_efficiency);
+            let eta = tx.gearbox_efficiency;
+            let pwr_shaft_w = if step.pwr_wheel_w > 0.0 {
+                tr.pwr_em_w[i] / eta
+            } else {
+                input_power_w(tr.pwr_em_w[i], eta)
+            };
             let want_nm = pwr_shaft_w / w_in;
             assert!(
                 (tr.trq_em_nm[i] - want_nm).abs() <= 1e-9 * want_nm.abs(),
@@ -139,9 +147,12 @@ fn check_p2_kinematics(v: &Vehicle, demand: &WheelDemand, run: &SimResult) -> (u
             if tr.pwr_ice_w[i] == 0.0 && tr.mode[i] == Mode::PureElectric as u8 {
                 n_ev += 1;
             }
+            if step.pwr_wheel_w > 0.0 && tr.pwr_em_w[i] < 0.0 {
+                n_charge += 1;
+            }
         }
     }
-    (n_em, n_ice, n_ev)
+    (n_em, n_ice, n_ev, n_charge)
 }
 
 #[test]
@@ -170,9 +181,9 @@ fn every_controller_runs_on_p2_with_the_motor_on_the_gearbox_input_and_balanced_
             let run = simulate_demand(&v, &ems, &demand, &traced()).unwrap();
             let what = format!("rules {formulation:?} on {}", cycle.name);
             assert_books_balance(&run, &what);
-            let (n_em, n_ice, n_ev) = check_p2_kinematics(&v, &demand, &run);
+            let (n_em, n_ice, n_ev, n_charge) = check_p2_kinematics(&v, &demand, &run);
             println!(
-                "{what}: {} g, motor {n_em} steps, engine {n_ice}, electric {n_ev}",
+                "{what}: {} g, motor {n_em} steps, engine {n_ice}, electric {n_ev}, charging in traction {n_charge}",
                 run.summary.fuel_g
             );
             assert!(
@@ -185,7 +196,9 @@ fn every_controller_runs_on_p2_with_the_motor_on_the_gearbox_input_and_balanced_
         let ecms = ecms_charge_sustaining(&v, &EcmsParams::default(), &ems, &demand, &traced()).unwrap();
         assert_books_balance(&ecms.result, "ecms");
         assert!(ecms.result.summary.constraints.charge_sustaining.ok);
-        check_p2_kinematics(&v, &demand, &ecms.result);
+        let (.., n_charge) = check_p2_kinematics(&v, &demand, &ecms.result);
+        // The ECMS shifts the engine's load point: the motor generates in traction on the shared shaft.
+        assert!(n_charge > 10, "ECMS charging in traction: {n_charge} steps");
         let coarse = DpParams {
             n_soc: 51,
             n_control: 21,

@@ -2,6 +2,7 @@
 //! (which choose among them; the rules compute their split directly).
 
 use crate::battery::CellState;
+use crate::layout::StepGearing;
 use crate::powertrain::{EngineAvailability, Powertrain};
 
 /// One candidate engine power of a step, with what it costs (used by the DP and the ECMS).
@@ -28,8 +29,8 @@ pub(crate) enum StepKind {
     Braking,
 }
 
-/// Fills `out` with the candidate engine wheel powers of a step (the motor at `w_em`, the engine in
-/// the gears of `avail`: the step's gearing): `n_control` points evenly from 0 to
+/// Fills `out` with the candidate engine wheel powers of a step (the motor and the engine's gears of
+/// the step's `gearing`, `avail` in the same): `n_control` points evenly from 0 to
 /// the engine's maximum at this wheel speed, plus the demand itself when it lies inside (engine alone,
 /// motor idle), in increasing order (the last is the engine's maximum). Each candidate is split as
 /// [`StepContext::split_for_engine_power`] does, with the motor's torque limits (the pack's limits
@@ -37,7 +38,7 @@ pub(crate) enum StepKind {
 pub(crate) fn engine_candidates(
     pt: &Powertrain<'_>,
     step: &crate::vehicle::DemandStep,
-    w_em: f64,
+    gearing: &StepGearing,
     n_control: usize,
     avail: &mut EngineAvailability<'_>,
     out: &mut Vec<Candidate>,
@@ -53,7 +54,8 @@ pub(crate) fn engine_candidates(
         return StepKind::Standstill;
     }
     let pwr_ice_max_w = avail.max_power_w();
-    let (pwr_em_min_w, pwr_em_max_w) = pt.motor_torque_limits_w(w_em);
+    let w_em = gearing.w_em;
+    let (pwr_em_min_w, pwr_em_max_w) = pt.motor_torque_limits_w(gearing);
     let loc_em = pt.motor.locate_speed(w_em);
     let n = n_control.max(2);
     let kind = if pwr_dem_w > 0.0 {
@@ -87,7 +89,7 @@ pub(crate) fn engine_candidates(
             0.0
         };
         let pwr_inv_dc_w = if pwr_em_w != 0.0 {
-            pt.motor_point(w_em, loc_em, pwr_em_w).pwr_inv_dc_w
+            pt.motor_point(gearing, loc_em, pwr_em_w).pwr_inv_dc_w
         } else {
             0.0
         };

@@ -152,7 +152,7 @@ impl Controller for EcmsPolicy {
         let kind = engine_candidates(
             pt,
             ctx.step,
-            ctx.w_em,
+            &ctx.gearing,
             self.params.n_candidates,
             &mut ctx.avail,
             &mut self.candidates,

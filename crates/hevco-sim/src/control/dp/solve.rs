@@ -456,7 +456,7 @@ pub(super) fn backward(
         let m_here = here.n;
         let gearing = pt.gearing(step.spd_wheel_rad_s, step.pwr_wheel_w);
         let mut avail = pt.availability(step.spd_wheel_rad_s, &gearing, &mut gear_pwr, &mut trq_full_nm);
-        let kind = engine_candidates(pt, step, gearing.w_em, dp.n_control, &mut avail, &mut candidates);
+        let kind = engine_candidates(pt, step, &gearing, dp.n_control, &mut avail, &mut candidates);
         row.resize(m_here * n_soc, 0.0);
         j_lo.resize(m_here, 0.0);
         j_hi.resize(m_here, 0.0);
@@ -528,7 +528,7 @@ impl Controller for DpPolicy<'_> {
         let kind = engine_candidates(
             ctx.pt,
             ctx.step,
-            ctx.w_em,
+            &ctx.gearing,
             self.ctg.n_control,
             &mut ctx.avail,
             &mut self.candidates,
