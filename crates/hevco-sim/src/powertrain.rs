@@ -412,6 +412,18 @@ impl<'a> Powertrain<'a> {
         w_em > 0.0 && w_em <= self.em_max_rad_s
     }
 
+    /// [`Powertrain::gearing`] of the `after-gearbox` layout (the time loop's, monomorphised).
+    #[inline(always)]
+    pub(crate) fn gearing_after_gearbox(&self, w_wheel: f64) -> StepGearing {
+        StepGearing {
+            w_em: w_wheel * self.g_r,
+            gen_in: self.eta_red,
+            gen_out: self.inv_eta_red,
+            gear_lo: 0,
+            gear_hi: self.n_gears,
+        }
+    }
+
     /// The engine's availability at one wheel speed in the step's gears, filling the given per-gear
     /// tables.
     #[inline(always)]

@@ -15,6 +15,7 @@
 use crate::battery::{Cell, CellLimits, CellState, ExpCache};
 use crate::ems::{EmsParams, Formulation, InitialConditions, Mode, SocWindow};
 use crate::error::SimError;
+use crate::layout::Layout;
 use crate::powertrain::{EngineFlows, EnginePoint, MotorPoint, Powertrain, StepFlows};
 use crate::results::{
     charge_corrected_fuel_g, mean_engine_efficiency, ConstraintCheck, ConstraintLimits, Constraints,
@@ -56,11 +57,14 @@ pub(crate) fn run_loop<P: Controller>(
     demand: &WheelDemand,
     options: &SimOptions,
 ) -> Result<SimResult, SimError> {
-    // One loop per case, so that the loop without a trace stores nothing to the heap.
-    if options.record_trace {
-        run_loop_traced::<P, true>(vehicle, policy, &setting, demand, options)
-    } else {
-        run_loop_traced::<P, false>(vehicle, policy, &setting, demand, options)
+    // One loop per case, so that the loop without a trace stores nothing to the heap, and the
+    // paper's layout runs without the P2 shift schedule in its loop (measured: examples/loop_count.rs).
+    let p2 = vehicle.config.powertrain.layout == Layout::P2;
+    match (options.record_trace, p2) {
+        (true, false) => run_loop_traced::<P, true, false>(vehicle, policy, &setting, demand, options),
+        (false, false) => run_loop_traced::<P, false, false>(vehicle, policy, &setting, demand, options),
+        (true, true) => run_loop_traced::<P, true, true>(vehicle, policy, &setting, demand, options),
+        (false, true) => run_loop_traced::<P, false, true>(vehicle, policy, &setting, demand, options),
     }
 }
 
@@ -167,8 +171,9 @@ impl LoopState {
     }
 }
 
-/// [`run_loop`] with the trace recorded exactly when `TRACE` (= `options.record_trace`).
-fn run_loop_traced<P: Controller, const TRACE: bool>(
+/// [`run_loop`] with the trace recorded exactly when `TRACE` (= `options.record_trace`), for the P2
+/// layout when `P2` (else the paper's).
+fn run_loop_traced<P: Controller, const TRACE: bool, const P2: bool>(
     vehicle: &Vehicle,
     policy: &mut P,
     setting: &RunSetting,
@@ -208,7 +213,11 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
     for (i, step) in demand.steps.iter().enumerate() {
         let dt = step.dt_s;
         let w_wheel = step.spd_wheel_rad_s;
-        let gearing = pt.gearing(w_wheel, step.pwr_wheel_w);
+        let gearing = if P2 {
+            pt.gearing(w_wheel, step.pwr_wheel_w)
+        } else {
+            pt.gearing_after_gearbox(w_wheel)
+        };
         let w_em = gearing.w_em;
         let loc_soc = state.locate_soc(cell);
         let loc_em = motor.locate_speed(w_em);
