@@ -107,7 +107,7 @@ impl Default for Technology {
             turbo_kw_per_l: 65.0,
             motor: MotorTechnology::PmsmP2.name().into(),
             battery: CellTechnology::HevPower.name().into(),
-            aux_power_w: 475.0,
+            aux_power_w: 607.0,
             start_fuel_g: 0.3,
             idle_fuel: true,
             tyre_radius_m: 0.317,
@@ -117,11 +117,16 @@ impl Default for Technology {
             motor_reduction_efficiency: 0.97,
             motor_top_speed_kmh: 190.0,
             rotational_inertia_coefficient: 1.02,
-            engine_efficiency_scale: 1.057,
-            automatic_spin_loss_w: 370.0,
+            engine_efficiency_scale: 1.0544,
+            automatic_spin_loss_w: 436.0,
             dcdc_efficiency: 1.0,
             cold_start_ftp: true,
-            warmup: WarmupParams::default(),
+            // Fitted by `hevco calibrate` (README, Validation); the other warm-up parameters are
+            // the model's documented ones.
+            warmup: WarmupParams {
+                heat_capacity_kj_per_k: 146.4,
+                ..WarmupParams::default()
+            },
             soc_initial: 0.6,
             soc_min: 0.45,
             soc_max: 0.75,
