@@ -18,6 +18,11 @@
 //!   braking or coasting the gearbox shifts down for regeneration ([`regen_gear`]): the gear in which
 //!   the motor's generating limit absorbs the most power (production P2 gearboxes do; held in the top
 //!   gear, a motor sized for the engine's speeds sits below its base speed and recovers less).
+//!   Losses on the shared shaft: the machines' wheel powers are converted to the shaft in the
+//!   direction of the gearbox's net flow ([`StepGearing::gen_in`]), so a motor that charges from the
+//!   engine in traction costs no gearbox loss of its own. One case stays approximate: an engine that
+//!   charges while the car brakes (hybrid charging in braking, rare) is booked through the gearbox
+//!   both ways (÷η to the wheel side, the motor's ·η back), (1/η − η) of that power too much.
 //!
 //! Adding a layout: a variant here, its arm in [`Layout::gearing`] (the motor speed, the motor's
 //! driveline efficiency, the engine's gears) and its tests (`tests/layout.rs`); the controllers, the
