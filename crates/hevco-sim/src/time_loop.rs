@@ -15,6 +15,7 @@
 use crate::battery::{Cell, CellLimits, CellState, ExpCache};
 use crate::ems::{EmsParams, Formulation, InitialConditions, Mode, SocWindow};
 use crate::error::SimError;
+use crate::layout::Layout;
 use crate::powertrain::{EngineFlows, EnginePoint, MotorPoint, Powertrain, StepFlows};
 use crate::results::{
     charge_corrected_fuel_g, mean_engine_efficiency, ConstraintCheck, ConstraintLimits, Constraints,
@@ -56,11 +57,14 @@ pub(crate) fn run_loop<P: Controller>(
     demand: &WheelDemand,
     options: &SimOptions,
 ) -> Result<SimResult, SimError> {
-    // One loop per case, so that the loop without a trace stores nothing to the heap.
-    if options.record_trace {
-        run_loop_traced::<P, true>(vehicle, policy, &setting, demand, options)
-    } else {
-        run_loop_traced::<P, false>(vehicle, policy, &setting, demand, options)
+    // One loop per case, so that the loop without a trace stores nothing to the heap, and the
+    // paper's layout runs without the P2 shift schedule in its loop (measured: examples/loop_count.rs).
+    let p2 = vehicle.config.powertrain.layout == Layout::P2;
+    match (options.record_trace, p2) {
+        (true, false) => run_loop_traced::<P, true, false>(vehicle, policy, &setting, demand, options),
+        (false, false) => run_loop_traced::<P, false, false>(vehicle, policy, &setting, demand, options),
+        (true, true) => run_loop_traced::<P, true, true>(vehicle, policy, &setting, demand, options),
+        (false, true) => run_loop_traced::<P, false, true>(vehicle, policy, &setting, demand, options),
     }
 }
 
@@ -167,8 +171,9 @@ impl LoopState {
     }
 }
 
-/// [`run_loop`] with the trace recorded exactly when `TRACE` (= `options.record_trace`).
-fn run_loop_traced<P: Controller, const TRACE: bool>(
+/// [`run_loop`] with the trace recorded exactly when `TRACE` (= `options.record_trace`), for the P2
+/// layout when `P2` (else the paper's).
+fn run_loop_traced<P: Controller, const TRACE: bool, const P2: bool>(
     vehicle: &Vehicle,
     policy: &mut P,
     setting: &RunSetting,
@@ -176,7 +181,7 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
     options: &SimOptions,
 ) -> Result<SimResult, SimError> {
     let (formulation, initial, window) = (setting.formulation, &setting.initial, &setting.window);
-    let pt = Powertrain::new(vehicle, formulation);
+    let pt = Powertrain::new(vehicle, formulation)?;
     let (motor, cell) = (pt.motor, pt.cell);
     let (n_cells, inv_n_cells) = (pt.n_cells, pt.inv_n_cells);
     let inv_capacity_ah = 1.0 / pt.capacity_ah;
@@ -208,7 +213,12 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
     for (i, step) in demand.steps.iter().enumerate() {
         let dt = step.dt_s;
         let w_wheel = step.spd_wheel_rad_s;
-        let w_em = pt.motor_speed(w_wheel);
+        let gearing = if P2 {
+            pt.gearing(w_wheel, step.pwr_wheel_w)
+        } else {
+            pt.gearing_after_gearbox(w_wheel)
+        };
+        let w_em = gearing.w_em;
         let loc_soc = state.locate_soc(cell);
         let loc_em = motor.locate_speed(w_em);
         let (v_oc, r_int) = cell.ocv_r_located(loc_soc);
@@ -229,6 +239,7 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
             step,
             st,
             w_em,
+            gearing,
             loc_em,
             em_on: pt.motor_on(w_em),
             cell_lim,
@@ -236,7 +247,7 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
             cell_e: v_oc - st.v_cp_v,
             cell_r: r_int,
             engine_on: state.engine_on,
-            avail: pt.availability(w_wheel, &mut gear_pwr, &mut trq_full_nm),
+            avail: pt.availability(w_wheel, &gearing, &mut gear_pwr, &mut trq_full_nm),
         };
         let Split {
             pwr_ice_w,
@@ -252,7 +263,7 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
         // Engine path (the gears the controller filled are not looked up again).
         let mut engine_point = EnginePoint::OFF;
         if pwr_ice_w > 0.0 {
-            let mut avail = pt.availability(w_wheel, &mut gear_pwr, &mut trq_full_nm);
+            let mut avail = pt.availability(w_wheel, &gearing, &mut gear_pwr, &mut trq_full_nm);
             avail.filled = gears_filled;
             engine_point = pt.engine_point(w_wheel, pwr_ice_w, &mut avail);
             let engine = engine_point.flows(pwr_ice_w, fuel_lhv_j_per_g);
@@ -291,7 +302,7 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
         // Motor path, then the bus through the DC-DC to the pack.
         let mut motor_point = MotorPoint::OFF;
         if pwr_em_w != 0.0 {
-            motor_point = pt.motor_point(w_em, loc_em, pwr_em_w);
+            motor_point = pt.motor_point(&gearing, loc_em, pwr_em_w);
             books.add_motor(&motor_point.flows(pwr_em_w), dt);
         }
         let pwr_inv_dc_w = motor_point.pwr_inv_dc_w;

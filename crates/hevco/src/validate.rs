@@ -11,13 +11,16 @@
 //! specific power (above [`Technology::turbo_kw_per_l`] a turbocharged DI engine, else an Atkinson DI
 //! engine); the top gear's overall ratio from the N/V ratio (engine rpm per mph in top gear) and the
 //! tyre radius, the final drive from `axle_ratio`, the lower gears from [`Technology::gear_steps`]; the
-//! motor on its own reduction, reaching its top speed at [`Technology::motor_top_speed_kmh`].
+//! layout [`Technology::layout`]: P2 by default (these cars' motor sits between the engine's clutch and
+//! the gearbox, sharing its ratios), or the motor on its own reduction (`after-gearbox`), reaching its
+//! top speed at [`Technology::motor_top_speed_kmh`].
 
 use hevco_sim::battery::CellParams;
 use hevco_sim::control::StrategyConfig;
 use hevco_sim::cycles;
 use hevco_sim::ems::{EmsParams, Formulation};
 use hevco_sim::error::SimError;
+use hevco_sim::layout::Layout;
 use hevco_sim::maps::{CellTechnology, EngineTechnology, MotorTechnology};
 use hevco_sim::road_load::{RoadLoad, RoadLoadUnits, KG_PER_LB, MPS_PER_MPH};
 use hevco_sim::sim::{SimOptions, SimResult, Trace};
@@ -48,7 +51,7 @@ pub struct Technology {
     /// Specific power above which an engine is taken as turbocharged, kW/L (naturally aspirated
     /// Atkinson engines make 45–55 kW/L, turbocharged DI engines 75–95).
     pub turbo_kw_per_l: f64,
-    /// Motor technology (`induction` or `pmsm`).
+    /// Motor technology (`induction`, `pmsm`, or `pmsm-p2`, the default: wound for the P2 shaft).
     pub motor: String,
     /// Battery cell technology (`paper-14ah` or `hev-power`).
     pub battery: String,
@@ -66,9 +69,13 @@ pub struct Technology {
     pub gear_steps: Vec<f64>,
     /// Efficiency of gearbox and final drive.
     pub gearbox_efficiency: f64,
-    /// Efficiency of the motor's reduction.
+    /// Where the motor sits (`p2`, the default: these cars' layout; `after-gearbox`: on its own
+    /// reduction, the paper's).
+    pub layout: Layout,
+    /// Efficiency of the motor's reduction (`after-gearbox` only).
     pub motor_reduction_efficiency: f64,
-    /// Vehicle speed at which the motor reaches its top speed, km/h (sets its reduction).
+    /// Vehicle speed at which the motor reaches its top speed, km/h (sets its reduction;
+    /// `after-gearbox` only).
     pub motor_top_speed_kmh: f64,
     /// Rotational inertia coefficient C_J on the dynamometer (driven axle, driveline, machines).
     pub rotational_inertia_coefficient: f64,
@@ -98,22 +105,28 @@ impl Default for Technology {
         let six_speed = [4.21, 2.64, 1.80, 1.39, 1.00, 0.77];
         Self {
             turbo_kw_per_l: 65.0,
-            motor: MotorTechnology::Pmsm.name().into(),
+            motor: MotorTechnology::PmsmP2.name().into(),
             battery: CellTechnology::HevPower.name().into(),
-            aux_power_w: 475.0,
+            aux_power_w: 607.0,
             start_fuel_g: 0.3,
             idle_fuel: true,
             tyre_radius_m: 0.317,
             gear_steps: six_speed.iter().map(|g| g / six_speed[5]).collect(),
             gearbox_efficiency: 0.96,
+            layout: Layout::P2,
             motor_reduction_efficiency: 0.97,
             motor_top_speed_kmh: 190.0,
             rotational_inertia_coefficient: 1.02,
-            engine_efficiency_scale: 1.057,
-            automatic_spin_loss_w: 370.0,
+            engine_efficiency_scale: 1.0544,
+            automatic_spin_loss_w: 436.0,
             dcdc_efficiency: 1.0,
             cold_start_ftp: true,
-            warmup: WarmupParams::default(),
+            // Fitted by `hevco calibrate` (README, Validation); the other warm-up parameters are
+            // the model's documented ones.
+            warmup: WarmupParams {
+                heat_capacity_kj_per_k: 146.4,
+                ..WarmupParams::default()
+            },
             soc_initial: 0.6,
             soc_min: 0.45,
             soc_max: 0.75,
@@ -203,12 +216,15 @@ impl Technology {
         let top_gear = overall_top / row.axle_ratio;
         let tx = &mut config.transmission;
         tx.final_drive_ratio = row.axle_ratio;
+        // Checked against the gearing when the vehicle is built (it agrees by construction here).
+        tx.n_v_rpm_per_mph = Some(row.n_v_ratio);
         tx.gear_ratios = self.gear_steps.iter().map(|s| s * top_gear).collect();
         tx.gearbox_efficiency = self.gearbox_efficiency;
         tx.motor_reduction_efficiency = self.motor_reduction_efficiency;
         let motor_map = self.motor.parse::<MotorTechnology>()?.map();
         let w_wheel_top = self.motor_top_speed_kmh / 3.6 / self.tyre_radius_m;
         tx.motor_reduction_ratio = motor_map.max_speed_rad_s() / w_wheel_top;
+        config.powertrain.layout = self.layout;
         config.converters.aux_power_w = self.aux_power_w;
         config.converters.dcdc_efficiency = self.dcdc_efficiency;
         let engine_map = self.engine_of(row).map();
