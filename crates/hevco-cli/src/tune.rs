@@ -4,6 +4,8 @@
 use anyhow::Result;
 use clap::Args;
 
+use hevco::study::DpReference;
+
 use crate::{build_study, output, CommonArgs, Outcome};
 
 #[derive(Debug, Args)]
@@ -45,16 +47,25 @@ pub(crate) fn run_tune(a: TuneArgs) -> Result<Outcome> {
             text += &format!("  {name:<26} {value:.4}\n");
         }
         text += &format!(
-            "fuel {:.3} L/100 km (charge-corrected {:.3}), all constraints met: {}\n",
-            r.fuel_l_per_100km, r.fuel_l_per_100km_corrected, r.all_ok
+            "fuel {:.3} L/100 km (charge-corrected {:.3}), all constraints met: {}{}\n",
+            r.fuel_l_per_100km,
+            r.fuel_l_per_100km_corrected,
+            r.all_ok,
+            r.outcome
+                .infeasibility()
+                .map_or_else(String::new, |why| format!(" ({why})"))
         );
         for m in &r.margins {
             text += &format!("  {:<18} margin {:+.4} {}\n", m.id, m.margin, m.unit);
         }
         if let Some(dp) = &r.dp_reference {
+            let words = ("more", "less");
             text += &format!(
-                "DP on the same design: {:.3} L/100 km; the tuned rules burn {:.1} % more ({:.1} % charge-corrected)\n",
-                dp.fuel_l_per_100km_dp, dp.gap_pct, dp.gap_pct_corrected
+                "DP on the same design: {:.3} L/100 km; the tuned rules burn {} ({} charge-corrected){}\n",
+                dp.fuel_l_per_100km_dp,
+                DpReference::gap_words(dp.gap_pct, words),
+                DpReference::gap_words(dp.gap_pct_corrected, words),
+                dp.caveat().map_or_else(String::new, |c| format!("; {c}"))
             );
         }
         output::print(&text)?;

@@ -73,6 +73,10 @@ pub struct Margin {
     pub unit: String,
     /// Met.
     pub ok: bool,
+    /// The cycle of a mix this margin was measured on: the one where the constraint is tightest
+    /// (absent for a study on one cycle).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cycle: Option<String>,
 }
 
 /// The margins of the four constraints of a run against the paper's limits `limits`.
@@ -87,6 +91,7 @@ pub fn constraint_margins(summary: &SimSummary, limits: &ConstraintLimits) -> Ve
             margin: (limits.charge_sustaining_eps - c.charge_sustaining.value) * pct,
             unit: "% SoC".into(),
             ok: c.charge_sustaining.ok,
+            cycle: None,
         },
         Margin {
             id: "soc_window".into(),
@@ -95,6 +100,7 @@ pub fn constraint_margins(summary: &SimSummary, limits: &ConstraintLimits) -> Ve
             margin: (limits.soc_window_eps - c.soc_window.value) * pct,
             unit: "% SoC".into(),
             ok: c.soc_window.ok,
+            cycle: None,
         },
         Margin {
             id: "c_rate".into(),
@@ -103,6 +109,7 @@ pub fn constraint_margins(summary: &SimSummary, limits: &ConstraintLimits) -> Ve
             margin: c.c_rate.value - limits.c_rate_min,
             unit: "1/h".into(),
             ok: c.c_rate.ok,
+            cycle: None,
         },
         Margin {
             id: "power_demand".into(),
@@ -111,8 +118,42 @@ pub fn constraint_margins(summary: &SimSummary, limits: &ConstraintLimits) -> Ve
             margin: 0.0 - c.power_demand_met.unmet_kwh,
             unit: "kWh".into(),
             ok: c.power_demand_met.ok,
+            cycle: None,
         },
     ]
+}
+
+/// The margins of a mix: per constraint, the tightest (lowest) margin over the cycles' margins
+/// `per_cycle` (one list per cycle, in [`constraint_margins`]' order, with the cycle's name), named by
+/// its cycle when there is more than one. A single cycle's margins come back as they are.
+pub fn mix_margins(per_cycle: &[(&str, &[Margin])]) -> Vec<Margin> {
+    let Some((_, first)) = per_cycle.first() else {
+        return Vec::new();
+    };
+    if per_cycle.len() == 1 {
+        return first.to_vec();
+    }
+    (0..first.len())
+        .map(|k| {
+            let (name, tightest) = per_cycle
+                .iter()
+                .map(|(name, m)| (*name, &m[k]))
+                .min_by(|a, b| a.1.margin.total_cmp(&b.1.margin))
+                .expect("at least one cycle");
+            Margin {
+                cycle: Some(name.to_string()),
+                ..tightest.clone()
+            }
+        })
+        .collect()
+}
+
+/// " on CYCLE" for a margin measured on one cycle of a mix, else nothing.
+pub fn on_cycle(margin: &Margin) -> String {
+    margin
+        .cycle
+        .as_ref()
+        .map_or_else(String::new, |c| format!(" on {c}"))
 }
 
 /// The names of the three sizes, in design-vector order.
@@ -147,7 +188,12 @@ pub fn broken_by(
         Some(m) => (
             m.margin,
             m.unit.clone(),
-            format!(", margin {:.3} {} at the optimum", m.margin, m.unit),
+            format!(
+                ", margin {:.3} {} at the optimum{}",
+                m.margin,
+                m.unit,
+                on_cycle(m)
+            ),
         ),
         None => (0.0, String::new(), String::new()),
     };
@@ -164,6 +210,24 @@ pub fn broken_by(
         sentence: format!(
             "{id} (breaks when {} is lowered from {from:.2} to {to:.2}{detail})",
             SIZE_NAMES[k]
+        ),
+    }
+}
+
+/// A constraint the (infeasible) optimum itself breaks, with its margin.
+pub fn broken_at_optimum(m: &Margin) -> Binding {
+    Binding {
+        id: m.id.clone(),
+        kind: BindingKind::Constraint,
+        margin: m.margin,
+        unit: m.unit.clone(),
+        breaks_when: None,
+        sentence: format!(
+            "{} broken at the optimum (infeasible; margin {:.3} {}{})",
+            m.id,
+            m.margin,
+            m.unit,
+            on_cycle(m)
         ),
     }
 }

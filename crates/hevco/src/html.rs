@@ -275,6 +275,13 @@ pub fn report_html(result: &StudyResult, tables_md: &str, svgs: &[(&str, &str)])
             "<p class=\"warn\">The search was interrupted by the user; the best design found so far is shown.</p>\n",
         );
     }
+    if let Some(caveat) = result.comparison_caveat() {
+        let _ = writeln!(
+            out,
+            "<p class=\"warn\">Before and after are compared although {}.</p>",
+            escape(&caveat)
+        );
+    }
     if !result.feasible_found {
         out.push_str(
             "<p class=\"warn\">No feasible design was found: every design evaluated breaks at least one constraint. \
@@ -286,15 +293,21 @@ pub fn report_html(result: &StudyResult, tables_md: &str, svgs: &[(&str, &str)])
     out.push_str("<div class=\"cards\">\n");
     let fuel = result.improvement_pct.fuel;
     let cost = result.improvement_pct.cost;
+    let basis = result.improvement_pct.fuel_basis;
     let _ = writeln!(
         out,
-        "<div class=\"card\"><div class=\"k\">Fuel consumption, before → after</div>\
+        "<div class=\"card\"><div class=\"k\">Fuel consumption{}, before → after</div>\
          <div class=\"v\">{:.2} → {:.2} L/100 km</div>\
-         <div class=\"d\">improvement <span class=\"{}\">{}</span></div></div>",
-        b.fuel_l_per_100km,
-        a.fuel_l_per_100km,
+         <div class=\"d\">improvement <span class=\"{}\">{}</span> on {}</div></div>",
+        match basis {
+            crate::objective::FuelBasis::Raw => "",
+            crate::objective::FuelBasis::Corrected => " (charge-corrected)",
+        },
+        b.fuel_on(basis),
+        a.fuel_on(basis),
         class(fuel),
-        pct(fuel)
+        pct(fuel),
+        escape(&result.fuel_basis_words())
     );
     let _ = writeln!(
         out,

@@ -91,13 +91,20 @@ pub fn figure11_svg(result: &StudyResult) -> Result<String, PlotError> {
 
 /// Fuel consumption before (grey) and after (green).
 fn fuel_panel(area: &super::panel::Area<'_>, result: &StudyResult) -> Result<(), PlotError> {
-    let fuel = [result.before.fuel_l_per_100km, result.after.fuel_l_per_100km];
-    let (y, f_max) = value_axis(fuel, "fuel (L/100 km)");
+    let basis = result.improvement_pct.fuel_basis;
+    let fuel = [result.before.fuel_on(basis), result.after.fuel_on(basis)];
+    let (title, axis) = match basis {
+        crate::objective::FuelBasis::Raw => ("Fuel consumption", "fuel (L/100 km)"),
+        crate::objective::FuelBasis::Corrected => {
+            ("Fuel, charge-corrected", "charge-corrected fuel (L/100 km)")
+        }
+    };
+    let (y, f_max) = value_axis(fuel, axis);
     let mut chart = build_panel(
         area,
         &FUEL_PANEL,
         Some(format!(
-            "Fuel consumption — {}",
+            "{title} — {}",
             improvement_label(result.improvement_pct.fuel)
         )),
         categories(),

@@ -79,8 +79,10 @@ pub(super) fn codesign_markdown(result: &StudyResult) -> String {
     let gap = |d: Option<&crate::study::DpReference>| {
         d.map_or("—".to_owned(), |d| {
             format!(
-                "{:.1} % ({:.1} % charge-corrected)",
-                d.gap_pct, d.gap_pct_corrected
+                "{:.1} % ({:.1} % charge-corrected){}",
+                d.gap_pct,
+                d.gap_pct_corrected,
+                super::tables::dp_caveat(d)
             )
         })
     };

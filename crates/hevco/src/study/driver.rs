@@ -144,7 +144,6 @@ impl Study {
                 * self.cycles.len()
                 + sequential.as_ref().map_or(0, |s| s.simulations),
         };
-        let pct = |b: f64, a: f64| if b != 0.0 { (b - a) / b * 100.0 } else { 0.0 };
         Ok(StudyResult {
             seed: self.config.seed,
             elapsed_s: 0.0,
@@ -160,13 +159,10 @@ impl Study {
                 .collect::<Vec<_>>()
                 .join(" + "),
             cycle_hashes: self.cycle_hashes(),
-            improvement_pct: Improvement {
-                fuel: pct(before.fuel_l_per_100km, after.fuel_l_per_100km),
-                cost: pct(before.cost_eur, after.cost_eur),
-            },
+            improvement_pct: Improvement::between(&before, &after),
             feasible_found: history.iter().any(|e| e.feasible),
-            margins_before: constraint_margins(&before.summary, &self.config.constraints),
-            margins_after: constraint_margins(&after.summary, &self.config.constraints),
+            margins_before: before.margins(&self.config.constraints),
+            margins_after: after.margins(&self.config.constraints),
             before,
             after,
             binding_constraints,

@@ -68,6 +68,7 @@ pub struct Study {
 /// design of Table 5's box comes near it on the shared cycles: the highest seen is below 6).
 pub const PENALTY_FUEL_RANGE_L_PER_100KM: f64 = 20.0;
 
+mod compare;
 mod driver;
 mod error;
 mod identity;
@@ -338,6 +339,9 @@ impl Study {
                 fuel_l_per_100km: s.fuel_l_per_100km,
                 fuel_l_per_100km_corrected: s.fuel_l_per_100km_corrected,
                 constraints: ConstraintFlags::from(&s.constraints),
+                margins: constraint_margins(s, &self.config.constraints),
+                soc_min: s.soc_min,
+                soc_max: s.soc_max,
             })
             .collect();
         let mut flags = ConstraintFlags::from(&mix.summaries[0].constraints);

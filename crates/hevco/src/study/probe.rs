@@ -23,6 +23,13 @@ impl Study {
             &|| self.stopped(),
         )
         .ok()??;
+        let names = |c: &Constraints| -> Vec<String> {
+            ConstraintFlags::from(c)
+                .broken()
+                .into_iter()
+                .map(String::from)
+                .collect()
+        };
         let gap = |own: f64, dp: f64| if dp > 0.0 { (own - dp) / dp * 100.0 } else { 0.0 };
         let (dp, dp_corrected) = (
             run.result.summary.fuel_l_per_100km,
@@ -41,6 +48,8 @@ impl Study {
             fuel_l_per_100km_dp_corrected: dp_corrected,
             gap_pct_corrected: gap(own_corrected, dp_corrected),
             dp_hard_c_rate_limit: reference.dp.hard_c_rate_limit,
+            controller_broken: names(&outcome.summary.constraints),
+            dp_broken: names(&run.result.summary.constraints),
         })
     }
 
@@ -51,8 +60,11 @@ impl Study {
         let mut sims = 0;
         let bounds = self.outer_bounds();
         let x = [after.design.ice_kw, after.design.batt_kwh, after.design.em_kw];
-        let margins = constraint_margins(&after.summary, &self.config.constraints);
+        let margins = after.margins(&self.config.constraints);
         let margin_of = |id: &str| margins.iter().find(|m| m.id == id);
+        // A constraint the optimum already breaks does not "break when a size is lowered": it is
+        // named as broken, with its margin.
+        out.extend(margins.iter().filter(|m| !m.ok).map(binding::broken_at_optimum));
         // Performance requirements met with less than 1 % of slack are active.
         let p = &self.config.performance;
         if p.enabled {

@@ -22,7 +22,7 @@ pub struct TuneResult {
     pub all_ok: bool,
     /// Constraint flags (all cycles).
     pub constraints: ConstraintFlags,
-    /// The margin of each constraint (primary cycle), against the paper's limits.
+    /// The margin of each constraint (the tightest cycle's in a mix), against the paper's limits.
     pub margins: Vec<Margin>,
     /// The tuned controller against the DP optimum of the same design (primary cycle).
     pub dp_reference: Option<DpReference>,
@@ -68,7 +68,7 @@ impl Study {
             fuel_l_per_100km_corrected: outcome.fuel_l_per_100km_corrected,
             all_ok: outcome.all_ok,
             constraints: outcome.constraints,
-            margins: constraint_margins(&outcome.summary, &self.config.constraints),
+            margins: outcome.margins(&self.config.constraints),
             dp_reference: self.dp_reference(&outcome),
             evaluations: tuned.evaluations,
             outcome,

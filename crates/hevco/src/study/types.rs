@@ -49,6 +49,22 @@ pub struct ConstraintFlags {
     pub power_demand_met: bool,
 }
 
+impl ConstraintFlags {
+    /// The ids of the constraints these flags break, in Table 4's order (empty: all met).
+    pub fn broken(&self) -> Vec<&'static str> {
+        [
+            (self.charge_sustaining, "charge_sustaining"),
+            (self.soc_window, "soc_window"),
+            (self.c_rate, "c_rate"),
+            (self.power_demand_met, "power_demand"),
+        ]
+        .into_iter()
+        .filter(|(ok, _)| !ok)
+        .map(|(_, id)| id)
+        .collect()
+    }
+}
+
 impl From<&Constraints> for ConstraintFlags {
     fn from(c: &Constraints) -> Self {
         Self {
@@ -171,14 +187,24 @@ pub struct Counters {
 /// Improvement after vs before, % (positive = better).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Improvement {
-    /// Fuel.
+    /// Fuel, on `fuel_basis`: the raw fuel when both designs are charge-sustaining, else the
+    /// charge-corrected fuel (raw fuel rewards a design that ends with less charge).
     pub fuel: f64,
     /// Cost.
     pub cost: f64,
+    /// Which fuel figure `fuel` compares (`raw` in results written before it existed).
+    #[serde(default)]
+    pub fuel_basis: crate::objective::FuelBasis,
+    /// The improvement of the raw fuel, %.
+    #[serde(default)]
+    pub fuel_raw: f64,
+    /// The improvement of the charge-corrected fuel, %.
+    #[serde(default)]
+    pub fuel_corrected: f64,
 }
 
 /// How far the study's controller is from the global optimum for the optimum design (primary cycle).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DpReference {
     /// Fuel of the study's controller (the tuned rules, or ECMS), L/100 km.
     pub fuel_l_per_100km_controller: f64,
@@ -204,6 +230,13 @@ pub struct DpReference {
     /// false: it solved the study's formulation.
     #[serde(default)]
     pub dp_hard_c_rate_limit: bool,
+    /// The constraints the controller's run breaks on that cycle (empty: feasible; empty too in
+    /// results written before it existed).
+    #[serde(default)]
+    pub controller_broken: Vec<String>,
+    /// The constraints the DP run breaks (empty: feasible).
+    #[serde(default)]
+    pub dp_broken: Vec<String>,
 }
 
 /// Everything a study produces (`elapsed_s` is the caller's measure: [`Study::finish`] copies the
@@ -241,7 +274,8 @@ pub struct StudyResult {
     /// What limits the optimum: bounds it sits on, and constraints that break when a size moves one
     /// step (2 % of its range) towards a lower objective.
     pub binding_constraints: Vec<Binding>,
-    /// The margin of each constraint at the optimum (primary cycle), against the paper's limits.
+    /// The margin of each constraint at the optimum, against the paper's limits: in a mix the
+    /// tightest cycle's, which it names ([`Outcome::margins`]).
     pub margins_after: Vec<Margin>,
     /// The same for the initial design.
     pub margins_before: Vec<Margin>,
@@ -362,4 +396,42 @@ pub struct CycleOutcome {
     pub fuel_l_per_100km_corrected: f64,
     /// Constraint flags on this cycle.
     pub constraints: ConstraintFlags,
+    /// The margin of each constraint on this cycle, against the paper's limits (empty in results
+    /// written before it existed).
+    #[serde(default)]
+    pub margins: Vec<Margin>,
+    /// Lowest SoC on this cycle (0 in results written before it existed).
+    #[serde(default)]
+    pub soc_min: f64,
+    /// Highest SoC on this cycle.
+    #[serde(default)]
+    pub soc_max: f64,
+}
+
+impl Outcome {
+    /// The margin of each constraint over every cycle, against `limits` (the paper's): per
+    /// constraint the tightest cycle's, named by its cycle in a mix ([`binding::mix_margins`]).
+    pub fn margins(&self, limits: &hevco_sim::sim::ConstraintLimits) -> Vec<Margin> {
+        if self.per_cycle.len() < 2 || self.per_cycle.iter().any(|c| c.margins.is_empty()) {
+            return constraint_margins(&self.summary, limits);
+        }
+        let lists: Vec<(&str, &[Margin])> = self
+            .per_cycle
+            .iter()
+            .map(|c| (c.cycle.as_str(), c.margins.as_slice()))
+            .collect();
+        binding::mix_margins(&lists)
+    }
+
+    /// The lowest and highest SoC over every cycle.
+    pub fn soc_range(&self) -> (f64, f64) {
+        if self.per_cycle.len() < 2 {
+            return (self.summary.soc_min, self.summary.soc_max);
+        }
+        self.per_cycle
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| {
+                (lo.min(c.soc_min), hi.max(c.soc_max))
+            })
+    }
 }

@@ -1,0 +1,186 @@
+//! Issue 25, "right answers for every study": each numbered case through the real binary.
+
+mod common;
+
+use common::{hevco, SMALL};
+
+fn read_json(path: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// `hevco optimize` on the small budget (plus `extra` TOML) into `DIR/r`, with `args`: the exit code,
+/// `r/result.json` and `r/tables.md`.
+fn small_study(
+    dir: &std::path::Path,
+    extra: &str,
+    args: &[&str],
+) -> (Option<i32>, serde_json::Value, String) {
+    std::fs::write(dir.join("small.toml"), format!("{SMALL}{extra}")).unwrap();
+    let mut all = vec!["optimize", "--config", "small.toml", "--quiet", "--out", "r"];
+    all.extend_from_slice(args);
+    let out = hevco(dir, &all);
+    let code = out.status.code();
+    assert!(
+        code.is_some_and(|c| c <= 1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let tables = std::fs::read_to_string(dir.join("r/tables.md")).unwrap();
+    (code, read_json(&dir.join("r/result.json")), tables)
+}
+
+/// Case 1: a mix's margins, Table 4 and binding text are every cycle's, the tightest one named; not
+/// the first cycle's.
+#[test]
+fn a_mix_reports_the_tightest_cycle_of_every_constraint() {
+    let dir = tempfile::tempdir().unwrap();
+    let mix = [
+        "--cycle",
+        "nedc@0.5",
+        "--cycle",
+        "udds@0.3",
+        "--cycle",
+        "hwfet@0.2",
+    ];
+    let (code, r, tables) = small_study(dir.path(), "", &mix);
+    assert_eq!(code, Some(0));
+    for side in ["before", "after"] {
+        let per_cycle = r[side]["per_cycle"].as_array().unwrap();
+        assert_eq!(per_cycle.len(), 3);
+        for m in r[format!("margins_{side}")].as_array().unwrap() {
+            let id = m["id"].as_str().unwrap();
+            let (cycle, tightest) = per_cycle
+                .iter()
+                .map(|c| {
+                    let own = c["margins"].as_array().unwrap().iter().find(|x| x["id"] == id);
+                    (
+                        c["cycle"].as_str().unwrap(),
+                        own.unwrap()["margin"].as_f64().unwrap(),
+                    )
+                })
+                .fold(("", f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
+            assert_eq!(m["margin"].as_f64().unwrap(), tightest, "{side} {id}");
+            assert_eq!(m["cycle"].as_str().unwrap(), cycle, "{side} {id}");
+        }
+    }
+    // The before design's lowest C-rate is the NEDC's; the after's charge sustaining is not.
+    let after_c = r["margins_after"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["id"] == "c_rate")
+        .unwrap();
+    let nedc_c = r["after"]["per_cycle"][0]["margins"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["id"] == "c_rate")
+        .unwrap()["margin"]
+        .as_f64()
+        .unwrap();
+    assert!(after_c["margin"].as_f64().unwrap() <= nedc_c);
+    let cycle = after_c["cycle"].as_str().unwrap();
+    assert!(
+        tables.contains("lowest C-rate") && tables.contains(&format!("({cycle})")),
+        "{tables}"
+    );
+    assert!(tables.contains("Margins on each cycle of the mix"), "{tables}");
+    for b in r["binding_constraints"].as_array().unwrap() {
+        if b["kind"] == "constraint" {
+            let id = b["id"].as_str().unwrap();
+            let m = r["margins_after"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|m| m["id"] == id)
+                .unwrap();
+            assert_eq!(b["margin"], m["margin"], "{b}");
+            let on = format!("on {}", m["cycle"].as_str().unwrap());
+            assert!(b["sentence"].as_str().unwrap().contains(&on), "{b}");
+        }
+    }
+}
+
+/// Case 6: the headline fuel improvement is on the charge-corrected fuel when a side is not
+/// charge-sustaining (the `bms` before design ends 0.88 % high), and says so.
+#[test]
+fn the_headline_uses_the_corrected_fuel_when_a_side_is_not_charge_sustaining() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, r, tables) = small_study(dir.path(), "", &["--formulation", "bms"]);
+    assert_eq!(r["before"]["constraints"]["charge_sustaining"], false);
+    let imp = &r["improvement_pct"];
+    assert_eq!(imp["fuel_basis"], "corrected");
+    let fuel = |side: &str, key: &str| r[side][key].as_f64().unwrap();
+    let corrected = (fuel("before", "fuel_l_per_100km_corrected")
+        - fuel("after", "fuel_l_per_100km_corrected"))
+        / fuel("before", "fuel_l_per_100km_corrected")
+        * 100.0;
+    let raw = (fuel("before", "fuel_l_per_100km") - fuel("after", "fuel_l_per_100km"))
+        / fuel("before", "fuel_l_per_100km")
+        * 100.0;
+    assert!((imp["fuel"].as_f64().unwrap() - corrected).abs() < 1e-9, "{imp}");
+    assert!((imp["fuel_raw"].as_f64().unwrap() - raw).abs() < 1e-9, "{imp}");
+    assert!(
+        tables.contains("| Fuel improvement, charge-corrected (%) (headline) |"),
+        "{tables}"
+    );
+    assert!(tables.contains("| Fuel improvement, raw (%) |"), "{tables}");
+    assert!(
+        tables.contains("the before design is not charge-sustaining"),
+        "{tables}"
+    );
+    assert!(!tables.contains("| Improvement (%) |"), "{tables}");
+    let html = std::fs::read_to_string(dir.path().join("r/report.html")).unwrap();
+    assert!(
+        html.contains("Fuel consumption (charge-corrected), before → after"),
+        "{html}"
+    );
+}
+
+/// Case 5: a comparison says when a side is infeasible: `tune` against DP where both break
+/// constraints, and the binding text of a study whose optimum is infeasible.
+#[test]
+fn comparisons_say_when_a_side_is_infeasible() {
+    let dir = tempfile::tempdir().unwrap();
+    let tune = "tune --ice-kw 30 --batt-kwh 7.24 --em-kw 50 --cycle us06";
+    let args: Vec<&str> = tune.split(' ').collect();
+    let out = hevco(dir.path(), &args);
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("all constraints met: false (infeasible: breaks c_rate"),
+        "{text}"
+    );
+    assert!(text.contains("both are infeasible"), "{text}");
+    assert!(!text.contains("burn -"), "{text}");
+    let json = hevco(dir.path(), &[args.as_slice(), &["--json"]].concat());
+    let j: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert!(!j["dp_reference"]["controller_broken"]
+        .as_array()
+        .unwrap()
+        .is_empty());
+
+    let (code, r, tables) = small_study(dir.path(), "[bounds]\nbatt_kwh = [3.0, 3.5]\n", &[]);
+    assert_eq!(code, Some(1));
+    let c_rate = r["binding_constraints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|b| b["id"] == "c_rate")
+        .unwrap();
+    assert!(c_rate["breaks_when"].is_null(), "{c_rate}");
+    assert!(
+        c_rate["sentence"]
+            .as_str()
+            .unwrap()
+            .contains("broken at the optimum"),
+        "{c_rate}"
+    );
+    assert!(
+        tables.contains("the after design is infeasible: breaks c_rate"),
+        "{tables}"
+    );
+    assert!(tables.contains("the controller's run breaks c_rate"), "{tables}");
+    let html = std::fs::read_to_string(dir.path().join("r/report.html")).unwrap();
+    assert!(html.contains("compared although"), "{html}");
+}
