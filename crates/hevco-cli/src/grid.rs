@@ -1,4 +1,5 @@
-//! The grid commands: `hevco sweep` (every point of a size grid with its own τ search) and `hevco
+//! The grid commands: `hevco sweep` (every point of a size grid with its own control search, the
+//! study's inner search; `--tau-only` the paper's τ alone) and `hevco
 //! pareto` (the cost–fuel front by ε-constraint runs of the study).
 
 use super::*;
@@ -16,6 +17,16 @@ pub(crate) struct ParetoArgs {
     points: usize,
     #[command(flatten)]
     study: StudyFlags,
+    /// Tune τ alone in the inner search (the paper's; default: the study's inner search, `[control]`).
+    #[arg(long)]
+    tau_only: bool,
+}
+
+/// `--tau-only`: the paper's inner search, τ alone (`[control] tune = ["tau_s"]`).
+fn tau_only(config: &mut Config, on: bool) {
+    if on {
+        config.control.tune = vec![hevco::control::ControlParam::TauS];
+    }
 }
 
 /// The files of `hevco sweep`'s results folder (`hevco::export` lays it out).
@@ -48,6 +59,9 @@ pub(crate) struct SweepArgs {
     /// Inner (control) evaluation budget per point.
     #[arg(long)]
     inner_evaluations: Option<usize>,
+    /// Tune τ alone at each point (the paper's; default: the study's inner search, `[control]`).
+    #[arg(long)]
+    tau_only: bool,
 }
 
 /// The study of a grid command, stopped by Ctrl-C, its configuration as recorded, and its results
@@ -67,6 +81,7 @@ fn stoppable(
 
 pub(crate) fn run_sweep(a: SweepArgs) -> Result<Outcome> {
     let mut config = a.common.load_config()?;
+    tau_only(&mut config, a.tau_only);
     let inner = Overrides {
         inner_evaluations: a.inner_evaluations,
         ..Overrides::default()
@@ -126,6 +141,7 @@ pub(crate) fn run_sweep(a: SweepArgs) -> Result<Outcome> {
 
 pub(crate) fn run_pareto(a: ParetoArgs) -> Result<Outcome> {
     let mut config = a.common.load_config()?;
+    tau_only(&mut config, a.tau_only);
     a.study.apply(&mut config)?;
     if !(2..=50).contains(&a.points) {
         anyhow::bail!("--points: got {}; allowed: 2 to 50 runs", a.points);
@@ -195,6 +211,14 @@ pub(crate) fn run_pareto(a: ParetoArgs) -> Result<Outcome> {
     }
     if n > shown.len() {
         text += &format!("({} of {n} shown; all in pareto.csv)\n", shown.len());
+    }
+    let c = &result.cost_optimum;
+    text += &format!(
+        "single-objective optimum (the minimum-cost run, `hevco optimize`'s study with the same seed and budget): {:.0} €, {:.3} L/100 km\n",
+        c.cost_eur, c.fuel_l_per_100km
+    );
+    if let Some(note) = &result.cost_optimum_note {
+        text += &format!("note: {note}\n");
     }
     text += &format!("results written to {}/\n", dir.display());
     output::print(&text)?;

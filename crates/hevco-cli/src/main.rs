@@ -16,6 +16,7 @@ use grid::{run_pareto, run_sweep, ParetoArgs, SweepArgs};
 mod inputs;
 mod optimize;
 mod output;
+mod replay;
 mod results;
 mod safety;
 mod simulate;

@@ -1,13 +1,14 @@
 //! `hevco simulate`: one design over the configuration's cycles (or the ones given), as its study would
 //! run it (mass model, controller, limits, performance requirements: `hevco::simulate`), or the
-//! replay of a study's design (`--from results/result.json --which before|after`).
+//! replay of a design of a results folder (`--from results/result.json --which before|after`, `--from
+//! sweep.csv --row N`: `replay.rs`).
 //!
 //! Flags that do not apply to the chosen controller are refused: `--tau-s` is the rules' τ,
 //! `--ecms-s` ECMS's equivalence factor, `--dp-*` DP's grid.
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 
 use hevco::config::Config;
@@ -45,15 +46,19 @@ pub struct SimulateArgs {
     /// so that the run is charge-sustaining).
     #[arg(long, allow_negative_numbers = true)]
     ecms_s: Option<f64>,
-    /// Replay a study's design: its results folder's result.json (the config.toml beside it gives the
-    /// configuration, cycles, maps and controller). The fuel equals the study's.
-    #[arg(long, value_name = "RESULT.json", conflicts_with_all = [
+    /// Replay a design of a results folder (the config.toml beside the file gives the configuration,
+    /// cycles, maps and controller): a study's result.json (with --which), or a CSV of design rows
+    /// (sweep.csv, history.csv, pareto.csv) with --row. The fuel equals the one recorded.
+    #[arg(long, value_name = "RESULT.json|ROWS.csv", conflicts_with_all = [
         "config", "cycle", "formulation", "engine_map", "motor_map", "battery_map", "ice_kw", "batt_kwh",
         "em_kw", "tau_s", "ems", "dp_soc_points", "dp_control_points", "ecms_s"])]
     from: Option<PathBuf>,
     /// With --from: the study's initial design (`before`) or its optimum (`after`, default).
-    #[arg(long, value_parser = ["before", "after"], requires = "from")]
+    #[arg(long, value_parser = ["before", "after"], requires = "from", conflicts_with = "row")]
     which: Option<String>,
+    /// With --from ROWS.csv: the data row to replay, counting from 1 (the header is not a row).
+    #[arg(long, requires = "from")]
+    row: Option<usize>,
     /// Write the per-step trace to this CSV file (`-`: standard output; the summary then goes to stderr
     /// unless --json). A symlink is followed, a FIFO or device written directly. With several cycles,
     /// the trace of the first.
@@ -131,7 +136,7 @@ fn simulate_cycles(common: &CommonArgs, config: &Config) -> Result<Vec<(hevco_si
 }
 
 /// The files a run of `common` with `config` reads (no output may be one of them).
-fn input_files(common: &CommonArgs, config: &Config) -> Result<crate::safety::Inputs> {
+pub(crate) fn input_files(common: &CommonArgs, config: &Config) -> Result<crate::safety::Inputs> {
     let specs = inputs::cycle_specs(&common.cycle, config, common.config.as_deref())?;
     Ok(crate::input_files(common, config, &specs))
 }
@@ -142,7 +147,7 @@ type Maps = (
 );
 
 /// The engine and motor maps: the flags, else the config's `[maps]`, else the defaults.
-fn maps(common: &CommonArgs, config: &Config) -> Result<Maps> {
+pub(crate) fn maps(common: &CommonArgs, config: &Config) -> Result<Maps> {
     let (engine, motor) = common.map_paths(config);
     Ok((
         inputs::engine_map(engine.as_deref(), config.maps.engine_efficiency_scale)?,
@@ -153,7 +158,10 @@ fn maps(common: &CommonArgs, config: &Config) -> Result<Maps> {
 pub fn run(a: SimulateArgs) -> Result<Outcome> {
     let (study, point, replayed, files) = match &a.from {
         Some(path) => {
-            let (study, point, recorded, mut files) = replay(path, a.which.as_deref().unwrap_or("after"))?;
+            let (study, point, recorded, mut files) = match a.row {
+                Some(row) => crate::replay::from_row(path, row)?,
+                None => crate::replay::from_result(path, a.which.as_deref().unwrap_or("after"))?,
+            };
             files.add("--from", path);
             (study, point, Some(recorded), files)
         }
@@ -203,8 +211,12 @@ pub fn run(a: SimulateArgs) -> Result<Outcome> {
             .as_ref()
             .map_or(run.report.run.fuel_l_per_100km, |m| m.fuel_l_per_100km);
         text += &format!(
-            "\nreplayed the study's {which} design: fuel {fuel:.6} L/100 km, the study recorded {recorded_fuel:.6} ({})\n",
-            if fuel == *recorded_fuel { "identical".to_string() } else { format!("differs by {:.3e}", fuel - recorded_fuel) }
+            "\nreplayed {which}: fuel {fuel:.6} L/100 km, recorded {recorded_fuel:.6} ({})\n",
+            if fuel == *recorded_fuel {
+                "identical".to_string()
+            } else {
+                format!("differs by {:.3e}", fuel - recorded_fuel)
+            }
         );
     }
     if trace_on_stdout {
@@ -217,117 +229,4 @@ pub fn run(a: SimulateArgs) -> Result<Outcome> {
         output::print(&text)?;
     }
     Ok(Outcome::Ok)
-}
-
-/// The study and design point of `--from RESULT.json --which before|after`, and the fuel the study
-/// recorded for it.
-type Replay = (Study, DesignPoint, (String, f64), crate::safety::Inputs);
-
-fn replay(path: &Path, which: &str) -> Result<Replay> {
-    let text = inputs::read_text(path, "study result")?;
-    let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
-        anyhow::anyhow!(
-            "{}, line {}: not a study result ({e}); allowed: the result.json of a results folder written by `hevco optimize`",
-            path.display(),
-            e.line()
-        )
-    })?;
-    let not_result = |what: &str| {
-        anyhow::anyhow!(
-            "{}: {what}; allowed: the result.json of a results folder written by `hevco optimize`",
-            path.display()
-        )
-    };
-    let outcome = value
-        .get(which)
-        .ok_or_else(|| not_result(&format!("no `{which}` design")))?;
-    let point: DesignPoint = outcome
-        .get("design")
-        .and_then(|d| serde_json::from_value(d.clone()).ok())
-        .ok_or_else(|| not_result(&format!("`{which}.design` is not a design point")))?;
-    let recorded = outcome
-        .get("fuel_l_per_100km")
-        .and_then(serde_json::Value::as_f64)
-        .ok_or_else(|| not_result(&format!("no `{which}.fuel_l_per_100km`")))?;
-    let config_path = path.parent().unwrap_or(Path::new("")).join("config.toml");
-    let common = CommonArgs {
-        config: Some(config_path.clone()),
-        cycle: Vec::new(),
-        formulation: None,
-        engine_map: None,
-        motor_map: None,
-        battery_map: None,
-    };
-    let config = common
-        .load_config()
-        .context("--from: the study's configuration beside its result")?;
-    let specs = inputs::cycle_specs(&[], &config, Some(&config_path))?;
-    let mut cycles = inputs::cycles_named(&specs, &[])?;
-    // The folder's config.toml is the run's --config.
-    let files = input_files(&common, &config)?;
-    // The study's names of its cycles (the paths as it read them), by position.
-    let names: Vec<String> = outcome
-        .get("per_cycle")
-        .and_then(serde_json::Value::as_array)
-        .map(|runs| {
-            runs.iter()
-                .filter_map(|c| Some(c.get("cycle")?.as_str()?.to_string()))
-                .collect()
-        })
-        .unwrap_or_default();
-    let hashes: Vec<String> = value
-        .get("cycle_hashes")
-        .and_then(|h| serde_json::from_value(h.clone()).ok())
-        .unwrap_or_default();
-    let ours: Vec<String> = cycles.iter().map(|(c, _)| c.name.clone()).collect();
-    let wrong_count = |n: usize| {
-        anyhow::anyhow!(
-            "{}: the study ran on {n} cycles ({}) but its config.toml gives {} ({}); allowed: a results folder whose config.toml lists the study's [[cycles]]",
-            path.display(),
-            names.join(" + "),
-            ours.len(),
-            ours.join(" + ")
-        )
-    };
-    if !hashes.is_empty() {
-        // Cycles by content: any spelling of the same file, from any folder; a changed file is named.
-        if hashes.len() != cycles.len() {
-            return Err(wrong_count(hashes.len()));
-        }
-        for (((cycle, _), hash), (spec, _)) in cycles.iter().zip(&hashes).zip(&specs) {
-            let got = hevco::study::cycle_hash(cycle);
-            if &got != hash {
-                anyhow::bail!(
-                    "{spec}: the cycle file changed since the study of {} ran: got content {got}; allowed: the content the study ran on ({hash})",
-                    path.display()
-                );
-            }
-        }
-    } else if !names.is_empty() {
-        // A results folder written before result.json held the cycles' hashes: by name, a file
-        // also by its absolute path.
-        let absolute =
-            |n: &str| std::path::absolute(n).map_or_else(|_| n.to_string(), |p| p.display().to_string());
-        let same = names.len() == ours.len()
-            && names
-                .iter()
-                .zip(&ours)
-                .all(|(a, b)| a == b || absolute(a) == absolute(b));
-        if !same {
-            anyhow::bail!(
-                "{}: the study ran on {} but its config.toml gives {}; allowed: a results folder whose config.toml lists the study's [[cycles]] (written by this version of hevco optimize)",
-                path.display(),
-                names.join(" + "),
-                ours.join(" + ")
-            );
-        }
-    }
-    if names.len() == cycles.len() {
-        for ((cycle, _), name) in cycles.iter_mut().zip(names) {
-            cycle.name = name;
-        }
-    }
-    let (engine, motor) = maps(&common, &config)?;
-    let study = Study::with_cycles(config, engine, motor, cycles)?;
-    Ok((study, point, (which.to_string(), recorded), files))
 }

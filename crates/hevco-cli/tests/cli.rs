@@ -1240,17 +1240,17 @@ fn sweep_writes_the_grid() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next(),
-        Some("ice_kw,batt_kwh,em_kw,tau_s,fuel_l_per_100km,fuel_l_per_100km_corrected,cost_eur,objective,feasible,broken,margin_charge_sustaining_pct,margin_soc_window_pct,margin_c_rate_per_h,margin_power_demand_kwh")
+        Some("ice_kw,batt_kwh,em_kw,tau_s,engine_on_fraction,engine_min_load_fraction,engine_max_load_fraction,charge_trigger_soc,charge_c_rate,ev_speed_m_s,engine_off_ratio,brake_charge_fraction,brake_charge_speed_m_s,fuel_l_per_100km,fuel_l_per_100km_corrected,cost_eur,objective,feasible,broken,margin_charge_sustaining_pct,margin_soc_window_pct,margin_c_rate_per_h,margin_power_demand_kwh")
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 4);
     let mut grid: Vec<(f64, f64, f64)> = rows
         .iter()
         .map(|r| {
-            assert_eq!(r.len(), 14, "{r:?}");
-            assert!(r[8] == "true" || r[8] == "false", "{r:?}");
+            assert_eq!(r.len(), 23, "{r:?}");
+            assert!(r[17] == "true" || r[17] == "false", "{r:?}");
             let f = |i: usize| r[i].parse::<f64>().expect("a number");
-            for i in 3..8 {
+            for i in 3..17 {
                 assert!(f(i).is_finite(), "{r:?}");
             }
             (f(0), f(1), f(2))

@@ -160,8 +160,11 @@ fn comparisons_say_when_a_side_is_infeasible() {
         .unwrap()
         .is_empty());
 
-    let (code, r, tables) = small_study(dir.path(), "[bounds]\nbatt_kwh = [3.0, 3.5]\n", &[]);
+    let extra = "[bounds]\nbatt_kwh = [3.0, 3.5]\n[constraints]\nc_rate_min = -2.5\n";
+    let (code, r, tables) = small_study(dir.path(), extra, &[]);
     assert_eq!(code, Some(1));
+    // Table 4's C-rate row takes its limit from the study's.
+    assert!(tables.contains("| C_rate(t) ≥ −2.5 |"), "{tables}");
     let c_rate = r["binding_constraints"]
         .as_array()
         .unwrap()
@@ -183,4 +186,83 @@ fn comparisons_say_when_a_side_is_infeasible() {
     assert!(tables.contains("the controller's run breaks c_rate"), "{tables}");
     let html = std::fs::read_to_string(dir.path().join("r/report.html")).unwrap();
     assert!(html.contains("compared although"), "{html}");
+}
+
+/// `hevco simulate --from FILE --row N`'s verdict on a row: the text says the replayed fuel is the
+/// row's, bit for bit.
+fn replays_exactly(dir: &std::path::Path, file: &str, row: usize) {
+    let out = hevco(dir, &["simulate", "--from", file, "--row", &row.to_string()]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        text.contains(&format!("replayed row {row} of ")) && text.contains("(identical)"),
+        "{file} row {row}: {text}"
+    );
+}
+
+/// The data rows of a CSV as header → value maps.
+fn rows(path: &std::path::Path) -> Vec<std::collections::HashMap<String, String>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    lines
+        .map(|l| {
+            header
+                .iter()
+                .cloned()
+                .zip(l.split(',').map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+/// Case 3: sweep, history and Pareto rows carry the whole control vector and replay exactly; the
+/// Pareto's single-objective end is `optimize`'s optimum for the same seed and budget; `--tau-only`
+/// tunes τ alone.
+#[test]
+fn sweep_pareto_and_optimize_agree_and_every_row_replays() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let (_, r, _) = small_study(d, "", &[]);
+    std::fs::write(d.join("s.toml"), SMALL).unwrap();
+    let sweep = "sweep --config s.toml --quiet --ice-kw 30:40:10 --batt-kwh 7:8:1 --em-kw 50 --out sw";
+    let out = hevco(d, &sweep.split(' ').collect::<Vec<_>>());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let sweep_rows = rows(&d.join("sw/sweep.csv"));
+    assert_eq!(sweep_rows.len(), 4);
+    for name in [
+        "engine_min_load_fraction",
+        "charge_c_rate",
+        "brake_charge_fraction",
+    ] {
+        assert!(sweep_rows[0].contains_key(name), "{name}");
+    }
+    for row in 1..=4 {
+        replays_exactly(d, "sw/sweep.csv", row);
+    }
+    for row in [1, 5, 10] {
+        replays_exactly(d, "r/history.csv", row);
+    }
+    let pareto = "pareto --config s.toml --quiet --points 2 --out p";
+    let out = hevco(d, &pareto.split(' ').collect::<Vec<_>>());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let p = read_json(&d.join("p/pareto.json"));
+    let (end, after) = (&p["cost_optimum"], &r["after"]);
+    assert_eq!(end["cost_eur"], after["cost_eur"], "{end} vs {after}");
+    assert_eq!(end["fuel_l_per_100km"], after["fuel_l_per_100km"]);
+    assert_eq!(end["control"], after["design"]["control"]);
+    assert_eq!(end["tau_s"], after["design"]["tau_s"]);
+    let front = rows(&d.join("p/pareto.csv"));
+    assert!(p["cost_optimum_note"].is_string() || front[0]["single_objective_optimum"] == "true");
+    for row in 1..=front.len() {
+        replays_exactly(d, "p/pareto.csv", row);
+    }
+    let tau_only = format!("{sweep}-tau --tau-only");
+    let out = hevco(d, &tau_only.split(' ').collect::<Vec<_>>());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for row in rows(&d.join("sw-tau/sweep.csv")) {
+        assert_eq!(row["engine_on_fraction"], "0.1", "{row:?}");
+        assert_eq!(row["charge_c_rate"], "1", "{row:?}");
+    }
+    replays_exactly(d, "sw-tau/sweep.csv", 3);
 }

@@ -329,6 +329,39 @@ impl Default for RuleControl {
     }
 }
 
+impl RuleControl {
+    /// The parameters a point carries besides τ, in the table's order: the CSV columns of every
+    /// design row (sweep, history, Pareto), named by [`ControlParam::name`].
+    pub fn params() -> &'static [ControlParam] {
+        &ControlParam::ALL[1..]
+    }
+
+    /// The values of [`RuleControl::params`], in that order.
+    pub fn values(&self) -> Vec<f64> {
+        let ems = self.applied(&EmsParams::default());
+        Self::params().iter().map(|p| p.get(&ems)).collect()
+    }
+
+    /// The control of `values`, in [`RuleControl::params`]' order.
+    pub fn from_values(values: &[f64]) -> Self {
+        let mut ems = EmsParams::default();
+        for (p, v) in Self::params().iter().zip(values) {
+            p.set(&mut ems, *v);
+        }
+        Self::of(&ems)
+    }
+
+    /// `,name,name,…`: the CSV header of the columns after `tau_s`.
+    pub fn csv_header() -> String {
+        Self::params().iter().map(|p| format!(",{}", p.name())).collect()
+    }
+
+    /// `,v,v,…` in full precision (each value reads back to the same bits): the CSV cells.
+    pub fn csv_cells(&self) -> String {
+        self.values().iter().map(|v| format!(",{v}")).collect()
+    }
+}
+
 impl ControlStart {
     /// `ems` with the values this start sets.
     pub fn applied(&self, ems: &EmsParams) -> EmsParams {

@@ -18,7 +18,8 @@ use std::ops::ControlFlow;
 use serde::{Deserialize, Serialize};
 
 use crate::config::ObjectiveKind;
-use crate::study::{derive_seed, Study, StudyError, StudyResult};
+use crate::control::RuleControl;
+use crate::study::{derive_seed, DesignPoint, Study, StudyError, StudyResult};
 
 /// One design on (or near) the front.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -31,10 +32,29 @@ pub struct ParetoPoint {
     pub em_kw: f64,
     /// Best τ, s.
     pub tau_s: f64,
+    /// The other rule parameters of its control: with τ and the sizes, its run (`hevco simulate
+    /// --from pareto.csv --row N` replays it).
+    #[serde(default)]
+    pub control: RuleControl,
     /// Fuel, L/100 km.
     pub fuel_l_per_100km: f64,
     /// Powertrain cost, €.
     pub cost_eur: f64,
+}
+
+impl ParetoPoint {
+    /// The point of a design and its figures.
+    fn of(design: &DesignPoint, fuel_l_per_100km: f64, cost_eur: f64) -> Self {
+        Self {
+            ice_kw: design.ice_kw,
+            batt_kwh: design.batt_kwh,
+            em_kw: design.em_kw,
+            tau_s: design.tau.s(),
+            control: design.control,
+            fuel_l_per_100km,
+            cost_eur,
+        }
+    }
 }
 
 /// One run of the ε-constraint sweep.
@@ -61,8 +81,14 @@ pub struct ParetoResult {
     /// The ε of the filter, L/100 km ([`FUEL_EPSILON_L_PER_100KM`]).
     #[serde(default)]
     pub epsilon_fuel_l_per_100km: f64,
-    /// The paper's single-objective (minimum-cost) optimum.
+    /// The paper's single-objective (minimum-cost) optimum: the minimum-cost run's, which is
+    /// `hevco optimize`'s for the same seed and budget (the cheapest of the front when that run found
+    /// nothing feasible).
     pub cost_optimum: ParetoPoint,
+    /// Why `cost_optimum` is not the cheapest design of the front, or not on it (another run found
+    /// a cheaper or a dominating design); absent when it is the front's cheapest end.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cost_optimum_note: Option<String>,
     /// The minimum-fuel design.
     pub fuel_optimum: ParetoPoint,
     /// Every feasible candidate (for plotting the cloud).
@@ -80,14 +106,7 @@ pub struct ParetoResult {
 }
 
 fn point(o: &crate::study::Outcome) -> ParetoPoint {
-    ParetoPoint {
-        ice_kw: o.design.ice_kw,
-        batt_kwh: o.design.batt_kwh,
-        em_kw: o.design.em_kw,
-        tau_s: o.design.tau.s(),
-        fuel_l_per_100km: o.fuel_l_per_100km,
-        cost_eur: o.cost_eur,
-    }
+    ParetoPoint::of(&o.design, o.fuel_l_per_100km, o.cost_eur)
 }
 
 /// The ε of the front's ε-dominance filter, L/100 km: a design must burn more than this less than every
@@ -158,20 +177,17 @@ where
         let mut config = base.clone();
         config.objective.kind = kind;
         config.objective.fuel_cap_l_per_100km = cap;
-        config.seed = derive_seed(base.seed, 1000 + idx as u64);
+        // The minimum-cost run is `hevco optimize`'s study, seed included, so that its optimum is
+        // optimize's; the other runs get seeds of their own.
+        if idx > 0 {
+            config.seed = derive_seed(base.seed, 1000 + idx as u64);
+        }
         study.reconfigured(config)?.run(|_| ControlFlow::Continue(()))
     };
     let mut collect = |r: &StudyResult, label: String, cap: Option<f64>| {
         simulations += r.evaluations.simulations;
         for e in r.history.iter().filter(|e| e.feasible) {
-            candidates.push(ParetoPoint {
-                ice_kw: e.design.ice_kw,
-                batt_kwh: e.design.batt_kwh,
-                em_kw: e.design.em_kw,
-                tau_s: e.design.tau.s(),
-                fuel_l_per_100km: e.fuel_l_per_100km,
-                cost_eur: e.cost_eur,
-            });
+            candidates.push(ParetoPoint::of(&e.design, e.fuel_l_per_100km, e.cost_eur));
         }
         let feasible = r.after.all_ok && cap.is_none_or(|c| r.after.fuel_l_per_100km <= c);
         if r.after.all_ok {
@@ -234,14 +250,16 @@ where
     }
     let strict = non_dominated(&candidates);
     let front = epsilon_filtered(&strict, FUEL_EPSILON_L_PER_100KM);
-    let (Some(cost_optimum), Some(fuel_optimum)) = (front.first().copied(), strict.last().copied()) else {
+    let (Some(cheapest), Some(fuel_optimum)) = (front.first().copied(), strict.last().copied()) else {
         return Err(StudyError::NoFeasibleDesign { search: "pareto" });
     };
+    let (cost_optimum, cost_optimum_note) = single_objective_end(&runs, &candidates, cheapest);
     Ok(ParetoResult {
         seed: base.seed,
         front,
         epsilon_fuel_l_per_100km: FUEL_EPSILON_L_PER_100KM,
         cost_optimum,
+        cost_optimum_note,
         fuel_optimum,
         candidates,
         runs,
@@ -251,17 +269,67 @@ where
     })
 }
 
+/// The single-objective end: the minimum-cost run's optimum (`runs[0]`) when feasible, else the
+/// front's cheapest design; with a note when it is not the front's cheapest end.
+fn single_objective_end(
+    runs: &[ParetoRun],
+    candidates: &[ParetoPoint],
+    cheapest: ParetoPoint,
+) -> (ParetoPoint, Option<String>) {
+    let describe = |p: &ParetoPoint| {
+        format!(
+            "{:.1} kW / {:.2} kWh / {:.1} kW, {:.0} € / {:.3} L/100 km",
+            p.ice_kw, p.batt_kwh, p.em_kw, p.cost_eur, p.fuel_l_per_100km
+        )
+    };
+    let Some(own) = runs.first().filter(|r| r.feasible).map(|r| r.optimum) else {
+        return (
+            cheapest,
+            Some(format!(
+                "the minimum-cost run found no feasible design; the front's cheapest design ({}) stands for it",
+                describe(&cheapest)
+            )),
+        );
+    };
+    if cheapest == own {
+        return (own, None);
+    }
+    let note = match candidates.iter().find(|c| dominates(c, &own)) {
+        Some(better) if better.cost_eur < own.cost_eur => format!(
+            "another run of the sweep (its own seed) found a cheaper feasible design ({}) than the minimum-cost run's optimum ({}): ACO_R is stochastic; `hevco optimize` with the same seed and budget gives the latter",
+            describe(&cheapest),
+            describe(&own)
+        ),
+        Some(better) => format!(
+            "another run of the sweep found a design of the same cost that burns less ({}) than the minimum-cost run's optimum ({}), which is then not on the front",
+            describe(better),
+            describe(&own)
+        ),
+        None => format!(
+            "the front's cheapest design ({}) is not the minimum-cost run's optimum ({})",
+            describe(&cheapest),
+            describe(&own)
+        ),
+    };
+    (own, Some(note))
+}
+
 /// The front as CSV; `single_objective_optimum` marks the paper's minimum-cost design.
 pub fn pareto_csv(result: &ParetoResult) -> String {
-    let mut out =
-        String::from("ice_kw,batt_kwh,em_kw,tau_s,fuel_l_per_100km,cost_eur,single_objective_optimum\n");
+    let mut out = format!(
+        "ice_kw,batt_kwh,em_kw,tau_s{},fuel_l_per_100km,cost_eur,single_objective_optimum\n",
+        RuleControl::csv_header()
+    );
+    // Sizes, control and fuel in full precision: a row replays exactly (`simulate --from
+    // pareto.csv --row N`).
     for p in &result.front {
         out.push_str(&format!(
-            "{:.4},{:.4},{:.4},{:.4},{:.5},{:.2},{}\n",
+            "{},{},{},{}{},{},{:.2},{}\n",
             p.ice_kw,
             p.batt_kwh,
             p.em_kw,
             p.tau_s,
+            p.control.csv_cells(),
             p.fuel_l_per_100km,
             p.cost_eur,
             p == &result.cost_optimum
@@ -280,6 +348,7 @@ mod tests {
             batt_kwh: 1.0,
             em_kw: 1.0,
             tau_s: 1.0,
+            control: RuleControl::default(),
             fuel_l_per_100km: fuel,
             cost_eur: cost,
         }

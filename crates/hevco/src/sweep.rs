@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use hevco_sim::error::SimError;
 
 use crate::binding::constraint_margins;
+use crate::control::RuleControl;
 use crate::study::{Evaluation, Study};
 
 /// An inclusive range `start:stop:step` of one size.
@@ -102,6 +103,10 @@ pub struct SweepPoint {
     pub em_kw: f64,
     /// Best τ found, s.
     pub tau_s: f64,
+    /// The other rule parameters of that control (tuned or not): with τ and the sizes, the point's
+    /// run (`hevco simulate --from sweep.csv --row N` replays it).
+    #[serde(default)]
+    pub control: RuleControl,
     /// Fuel, L/100 km.
     pub fuel_l_per_100km: f64,
     /// Charge-corrected fuel, L/100 km.
@@ -133,12 +138,11 @@ pub struct SweepPoint {
     pub margin_power_demand_kwh: f64,
 }
 
-/// CSV header of a sweep.
-pub const SWEEP_CSV_HEADER: [&str; 14] = [
-    "ice_kw",
-    "batt_kwh",
-    "em_kw",
-    "tau_s",
+/// The CSV columns of a sweep before the control vector (the sizes and τ).
+pub const SWEEP_CSV_DESIGN: [&str; 4] = ["ice_kw", "batt_kwh", "em_kw", "tau_s"];
+
+/// The CSV columns of a sweep after the control vector.
+pub const SWEEP_CSV_FIGURES: [&str; 10] = [
     "fuel_l_per_100km",
     "fuel_l_per_100km_corrected",
     "cost_eur",
@@ -151,6 +155,17 @@ pub const SWEEP_CSV_HEADER: [&str; 14] = [
     "margin_power_demand_kwh",
 ];
 
+/// The CSV header of a sweep: the sizes, τ, every other rule parameter ([`RuleControl::params`]),
+/// then the figures.
+pub fn sweep_csv_header() -> String {
+    format!(
+        "{}{},{}",
+        SWEEP_CSV_DESIGN.join(","),
+        RuleControl::csv_header(),
+        SWEEP_CSV_FIGURES.join(",")
+    )
+}
+
 /// The sweep point of sizes `x` from their evaluation `ev` (its inner search done): the figures of `ev`
 /// and, from one more run of the design at `ev`'s τ on every cycle, the broken constraints and the
 /// margins.
@@ -160,6 +175,7 @@ pub fn point(study: &Study, x: &[f64; 3], ev: &Evaluation) -> SweepPoint {
         batt_kwh: x[1],
         em_kw: x[2],
         tau_s: ev.design.tau.s(),
+        control: ev.design.control,
         fuel_l_per_100km: ev.fuel_l_per_100km,
         fuel_l_per_100km_corrected: ev.fuel_l_per_100km_corrected,
         cost_eur: ev.cost_eur,
@@ -255,15 +271,18 @@ pub fn sweep_observed(
 
 /// The sweep as CSV text.
 pub fn sweep_csv(points: &[SweepPoint]) -> String {
-    let mut out = SWEEP_CSV_HEADER.join(",");
+    let mut out = sweep_csv_header();
     out.push('\n');
     for p in points {
+        // Sizes, control and fuel in full precision (they read back to the same bits, so that a row
+        // replays exactly); cost and margins rounded.
         out.push_str(&format!(
-            "{},{},{},{:.4},{:.5},{:.5},{:.2},{:.2},{},{},{:.4},{:.4},{:.4},{:.4}\n",
+            "{},{},{},{}{},{},{},{:.2},{:.2},{},{},{:.4},{:.4},{:.4},{:.4}\n",
             p.ice_kw,
             p.batt_kwh,
             p.em_kw,
             p.tau_s,
+            p.control.csv_cells(),
             p.fuel_l_per_100km,
             p.fuel_l_per_100km_corrected,
             p.cost_eur,

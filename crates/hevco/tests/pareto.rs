@@ -40,11 +40,18 @@ fn front_is_non_dominated_and_spans_cost_to_fuel_optimum() {
         .iter()
         .map(|p| p.cost_eur)
         .fold(f64::INFINITY, f64::min);
-    assert_eq!(r.cost_optimum.cost_eur, min_cost);
+    // The single-objective end is the minimum-cost run's optimum; when another run found a cheaper
+    // design the result says why they differ.
+    assert!(
+        r.cost_optimum.cost_eur == min_cost || r.cost_optimum_note.is_some(),
+        "{r:?}"
+    );
+    assert_eq!(r.cost_optimum, r.runs[0].optimum);
     assert!(r.fuel_optimum.fuel_l_per_100km < r.cost_optimum.fuel_l_per_100km);
     let csv = pareto_csv(&r);
     assert_eq!(csv.lines().count(), r.front.len() + 1);
-    assert_eq!(csv.lines().filter(|l| l.ends_with(",true")).count(), 1);
+    let marked = usize::from(r.front.contains(&r.cost_optimum));
+    assert_eq!(csv.lines().filter(|l| l.ends_with(",true")).count(), marked);
     let svg = hevco::plots::pareto_svg(&r).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("single-objective optimum"));
 }
