@@ -266,3 +266,73 @@ fn sweep_pareto_and_optimize_agree_and_every_row_replays() {
     }
     replays_exactly(d, "sw-tau/sweep.csv", 3);
 }
+
+/// Case 9 (trace): the wheel-side engine and motor powers are named so, and the shaft-side ones are
+/// there: the engine's is its torque × speed.
+#[test]
+fn the_trace_names_wheel_and_shaft_powers() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = hevco(dir.path(), &["simulate", "--trace", "t.csv"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let trace = rows(&dir.path().join("t.csv"));
+    let num = |r: &std::collections::HashMap<String, String>, k: &str| r[k].parse::<f64>().unwrap();
+    let mut engine_on = 0;
+    for r in &trace {
+        for k in [
+            "pwr_ice_wheel_kw",
+            "pwr_em_wheel_kw",
+            "pwr_ice_shaft_kw",
+            "pwr_em_shaft_kw",
+        ] {
+            assert!(r.contains_key(k), "{k}");
+        }
+        assert!(!r.contains_key("pwr_ice_kw") && !r.contains_key("pwr_em_kw"));
+        if num(r, "pwr_ice_wheel_kw") > 1.0 {
+            engine_on += 1;
+            let w = num(r, "spd_ice_rpm") * std::f64::consts::PI / 30.0;
+            let shaft = num(r, "trq_ice_nm") * w / 1e3;
+            assert!(
+                (num(r, "pwr_ice_shaft_kw") - shaft).abs() < 1e-3 * shaft.max(1.0),
+                "{r:?}"
+            );
+            // The gearbox loses power between the shaft and the wheel.
+            assert!(num(r, "pwr_ice_shaft_kw") > num(r, "pwr_ice_wheel_kw"), "{r:?}");
+        }
+        if num(r, "pwr_em_wheel_kw") > 1.0 {
+            assert!(num(r, "pwr_em_shaft_kw") > num(r, "pwr_em_wheel_kw"), "{r:?}");
+        }
+    }
+    assert!(engine_on > 100, "{engine_on}");
+}
+
+/// Case 9 (report): what the study did not require stands beside "all satisfied", and the battery
+/// is the built pack everywhere (Table 5, `simulate`), with the energy asked for beside it.
+#[test]
+fn the_report_says_what_was_not_required_and_shows_the_built_pack() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, r, tables) = small_study(dir.path(), "", &[]);
+    assert!(tables.contains("Not required by this study"), "{tables}");
+    assert!(tables.contains("`[performance] enabled = false`"), "{tables}");
+    assert!(tables.contains("`[mass] enabled = false`"), "{tables}");
+    let after = &r["after"];
+    let (pack, cells) = (
+        after["batt_kwh_pack"].as_f64().unwrap(),
+        after["n_cells"].as_u64().unwrap(),
+    );
+    let asked = after["design"]["batt_kwh"].as_f64().unwrap();
+    let built = format!("{pack:.2} ({cells} cells; asked {asked:.2})");
+    assert!(tables.contains(&format!("| {built} |")), "{built}: {tables}");
+    let out = hevco(dir.path(), &["simulate", "--from", "r/result.json"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains(&format!(
+            "battery {pack:.2} kWh = {cells} cells (asked {asked:.2})"
+        )),
+        "{text}"
+    );
+    let html = std::fs::read_to_string(dir.path().join("r/report.html")).unwrap();
+    assert!(html.contains("<dt>Not required</dt>"), "{html}");
+    // Required: the note leaves the performance out.
+    let (_, _, tables) = small_study(dir.path(), "[performance]\nenabled = true\n", &["--force"]);
+    assert!(!tables.contains("`[performance] enabled = false`"), "{tables}");
+}

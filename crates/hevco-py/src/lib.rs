@@ -37,7 +37,7 @@ pub(crate) fn value_error(msg: impl Into<String>) -> PyErr {
 fn _hevco(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     // The trace CSV columns come from the Rust side, so Python and the CLI cannot drift apart.
-    m.add("TRACE_COLUMNS", hevco_sim::sim::Trace::CSV_HEADER.to_vec())?;
+    m.add("TRACE_COLUMNS", hevco_sim::sim::Trace::csv_header())?;
     m.add_class::<study::Study>()?;
     m.add_class::<study::StudyState>()?;
     m.add_class::<study::Evaluation>()?;

@@ -135,17 +135,18 @@ def test_sweep_equals_cli(cli, small_config, tmp_path):
         rows = list(csv.DictReader(f))
     points = hevco.sweep(config=small_config, **ranges)
     assert len(points) == len(rows) == 3 * 2 * 2
-    decimals = {
-        "tau_s": 4,
-        "fuel_l_per_100km": 5,
-        "fuel_l_per_100km_corrected": 5,
-        "cost_eur": 2,
-        "objective": 2,
-    }
+    decimals = {"cost_eur": 2, "objective": 2}
+    exact = ["ice_kw", "batt_kwh", "em_kw", "tau_s", "fuel_l_per_100km", "fuel_l_per_100km_corrected"]
+    # every rule parameter of the point's control (the columns between τ and the fuel), in full
+    # precision: a row replays exactly
+    header = list(rows[0])
+    control = header[header.index("tau_s") + 1 : header.index("fuel_l_per_100km")]
+    assert "engine_on_fraction" in control and "brake_charge_fraction" in control
+    exact += control
     for row, point in zip(rows, points):
         assert list(point) == list(row)
-        for key in ("ice_kw", "batt_kwh", "em_kw"):
-            assert float(row[key]) == point[key]
+        for key in exact:
+            assert float(row[key]) == point[key], key
         for key, places in decimals.items():
             assert row[key] == f"{point[key]:.{places}f}", key
         assert row["feasible"] == str(point["feasible"]).lower()

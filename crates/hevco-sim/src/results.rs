@@ -28,8 +28,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::ems::Mode;
 use crate::powertrain::{EngineFlows, MotorFlows, StepFlows};
+
+mod trace;
+pub use trace::{SiColumn, Trace, TraceCell, TraceColumn, TraceStart, TRACE_COLUMNS};
 
 /// Joules in a kilowatt-hour.
 pub(crate) const J_PER_KWH: f64 = 3.6e6;
@@ -268,7 +270,7 @@ pub struct SimSummary {
     pub energy_kwh: EnergyBooks,
     /// Constraints.
     pub constraints: Constraints,
-    /// Time spent in each mode, s, in [`Mode::ALL`] order.
+    /// Time spent in each mode, s, in [`crate::ems::Mode::ALL`] order.
     pub mode_time_s: [f64; 7],
     /// Number of engine starts.
     pub engine_starts: usize,
@@ -313,168 +315,6 @@ pub fn charge_corrected_fuel_g(
     }
     let delta_batt_j = (books_kwh.battery_out - books_kwh.battery_in) * 3.6e6;
     fuel_g + delta_batt_j / (eta * lhv_j_per_g)
-}
-
-/// Per-step trace (struct of arrays), filled only when asked for.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct Trace {
-    /// Time at the end of the step, s.
-    pub time_s: Vec<f64>,
-    /// Speed at the end of the step, m/s.
-    pub speed_mps: Vec<f64>,
-    /// Demanded wheel power, W.
-    pub pwr_demand_w: Vec<f64>,
-    /// Engine power at the wheel, W.
-    pub pwr_ice_w: Vec<f64>,
-    /// Motor power at the wheel, W (negative = regenerating).
-    pub pwr_em_w: Vec<f64>,
-    /// Friction brake power, W (positive).
-    pub pwr_friction_w: Vec<f64>,
-    /// Pack terminal power, W (positive = discharging).
-    pub pwr_batt_w: Vec<f64>,
-    /// SoC at the end of the step.
-    pub soc: Vec<f64>,
-    /// Cell C-rate, 1/h.
-    pub c_rate: Vec<f64>,
-    /// Mode code ([`Mode`] as u8).
-    pub mode: Vec<u8>,
-    /// Gear (1-based; 0 = engine off).
-    pub gear: Vec<u8>,
-    /// Engine speed, rad/s (0 when off).
-    pub spd_ice_rad_s: Vec<f64>,
-    /// Engine torque, N·m.
-    pub trq_ice_nm: Vec<f64>,
-    /// Motor torque, N·m.
-    pub trq_em_nm: Vec<f64>,
-    /// Fuel rate, g/s.
-    pub fuel_rate_g_s: Vec<f64>,
-    /// The state at the cycle's first sample, before the first step (time, speed, SoC); the CSV and
-    /// the Python trace start with it ([`Trace::with_first_sample`]), one row per cycle sample. Not
-    /// serialised (the serialised trace stays one entry per step, as `exact_results` hashes it).
-    #[serde(skip)]
-    pub start: Option<TraceStart>,
-}
-
-/// The first row of a trace: the cycle's first sample, nothing running yet.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct TraceStart {
-    /// Time of the cycle's first sample, s.
-    pub time_s: f64,
-    /// Speed at that sample, m/s.
-    pub speed_mps: f64,
-    /// Initial SoC.
-    pub soc: f64,
-}
-
-impl Trace {
-    pub(crate) fn with_capacity(n: usize) -> Self {
-        Self {
-            time_s: Vec::with_capacity(n),
-            speed_mps: Vec::with_capacity(n),
-            pwr_demand_w: Vec::with_capacity(n),
-            pwr_ice_w: Vec::with_capacity(n),
-            pwr_em_w: Vec::with_capacity(n),
-            pwr_friction_w: Vec::with_capacity(n),
-            pwr_batt_w: Vec::with_capacity(n),
-            soc: Vec::with_capacity(n),
-            c_rate: Vec::with_capacity(n),
-            mode: Vec::with_capacity(n),
-            gear: Vec::with_capacity(n),
-            spd_ice_rad_s: Vec::with_capacity(n),
-            trq_ice_nm: Vec::with_capacity(n),
-            trq_em_nm: Vec::with_capacity(n),
-            fuel_rate_g_s: Vec::with_capacity(n),
-            start: None,
-        }
-    }
-
-    /// The trace as written: the first cycle sample (`start`: its time, speed and SoC, every power,
-    /// torque and rate 0, standstill, no gear) then one row per step, so one row per cycle sample. The
-    /// same trace when `start` is unknown.
-    pub fn with_first_sample(&self) -> Trace {
-        let Some(s) = self.start else {
-            return self.clone();
-        };
-        let with = |first: f64, rest: &[f64]| std::iter::once(first).chain(rest.iter().copied()).collect();
-        let with_u8 = |rest: &[u8]| std::iter::once(0).chain(rest.iter().copied()).collect();
-        Trace {
-            time_s: with(s.time_s, &self.time_s),
-            speed_mps: with(s.speed_mps, &self.speed_mps),
-            pwr_demand_w: with(0.0, &self.pwr_demand_w),
-            pwr_ice_w: with(0.0, &self.pwr_ice_w),
-            pwr_em_w: with(0.0, &self.pwr_em_w),
-            pwr_friction_w: with(0.0, &self.pwr_friction_w),
-            pwr_batt_w: with(0.0, &self.pwr_batt_w),
-            soc: with(s.soc, &self.soc),
-            c_rate: with(0.0, &self.c_rate),
-            mode: with_u8(&self.mode),
-            gear: with_u8(&self.gear),
-            spd_ice_rad_s: with(0.0, &self.spd_ice_rad_s),
-            trq_ice_nm: with(0.0, &self.trq_ice_nm),
-            trq_em_nm: with(0.0, &self.trq_em_nm),
-            fuel_rate_g_s: with(0.0, &self.fuel_rate_g_s),
-            start: None,
-        }
-    }
-
-    /// Number of steps recorded.
-    pub fn len(&self) -> usize {
-        self.time_s.len()
-    }
-
-    /// True when nothing was recorded.
-    pub fn is_empty(&self) -> bool {
-        self.time_s.is_empty()
-    }
-
-    /// CSV column names, with units.
-    pub const CSV_HEADER: [&'static str; 15] = [
-        "time_s",
-        "speed_mps",
-        "pwr_demand_kw",
-        "pwr_ice_kw",
-        "pwr_em_kw",
-        "pwr_friction_kw",
-        "pwr_batt_kw",
-        "soc_pct",
-        "c_rate",
-        "mode",
-        "gear",
-        "spd_ice_rpm",
-        "trq_ice_nm",
-        "trq_em_nm",
-        "fuel_rate_g_s",
-    ];
-
-    /// Writes the trace as CSV (units in the column names; mode by name).
-    pub fn write_csv<W: std::io::Write>(&self, out: W) -> std::io::Result<()> {
-        if self.start.is_some() {
-            return self.with_first_sample().write_csv(out);
-        }
-        let mut w = csv::Writer::from_writer(out);
-        w.write_record(Self::CSV_HEADER)?;
-        for i in 0..self.len() {
-            let mode = Mode::ALL.get(self.mode[i] as usize).map_or("?", |m| m.name());
-            w.write_record([
-                format!("{}", self.time_s[i]),
-                format!("{:.6}", self.speed_mps[i]),
-                format!("{:.4}", self.pwr_demand_w[i] / 1e3),
-                format!("{:.4}", self.pwr_ice_w[i] / 1e3),
-                format!("{:.4}", self.pwr_em_w[i] / 1e3),
-                format!("{:.4}", self.pwr_friction_w[i] / 1e3),
-                format!("{:.4}", self.pwr_batt_w[i] / 1e3),
-                format!("{:.5}", self.soc[i] * 100.0),
-                format!("{:.5}", self.c_rate[i]),
-                mode.to_string(),
-                self.gear[i].to_string(),
-                format!("{:.2}", self.spd_ice_rad_s[i] * 30.0 / std::f64::consts::PI),
-                format!("{:.4}", self.trq_ice_nm[i]),
-                format!("{:.4}", self.trq_em_nm[i]),
-                format!("{:.6}", self.fuel_rate_g_s[i]),
-            ])?;
-        }
-        w.flush()
-    }
 }
 
 /// Result of a run.

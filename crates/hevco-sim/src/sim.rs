@@ -16,7 +16,7 @@ use crate::vehicle::{Vehicle, WheelDemand};
 
 pub use crate::results::{
     ConstraintCheck, ConstraintLimits, Constraints, EnergyBooks, PowerDemandCheck, SimOptions, SimResult,
-    SimSummary, Trace,
+    SimSummary, Trace, TraceColumn, TRACE_COLUMNS,
 };
 
 /// Simulates `vehicle` with `ems` over `cycle`.

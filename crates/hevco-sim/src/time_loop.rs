@@ -340,6 +340,8 @@ fn run_loop_traced<P: Controller, const TRACE: bool>(
             tr.trq_em_nm.push(motor_point.trq_em);
             tr.fuel_rate_g_s
                 .push(engine_point.fuel_rate + fuel_extra_rate_g_s);
+            tr.pwr_ice_shaft_w.push(engine_point.pwr_gb_in_w);
+            tr.pwr_em_shaft_w.push(motor_point.pwr_shaft_w);
         }
     }
     if let Some(tr) = trace.as_mut() {

@@ -42,6 +42,9 @@ fn fnv1a(text: &str) -> u64 {
 /// The first field added after the table was recorded; it and every later one are not hashed.
 const FIRST_UNHASHED_FIELD: &str = ",\"fuel_g_corrected\":";
 
+/// The first trace field added after the table was recorded.
+const FIRST_UNHASHED_TRACE_FIELD: &str = ",\"pwr_ice_shaft_w\":";
+
 fn digest(result: &SimResult) -> u64 {
     let full = serde_json::to_string(&result.summary).expect("summary serialises");
     let cut = full
@@ -49,7 +52,14 @@ fn digest(result: &SimResult) -> u64 {
         .expect("the corrected fuel is serialised");
     let mut text = format!("{}}}", &full[..cut]);
     if let Some(trace) = &result.trace {
-        text.push_str(&serde_json::to_string(trace).expect("trace serialises"));
+        // The trace's columns that existed when the table was recorded (the shaft powers, added
+        // after them at the end, are cut off like the summary's later fields).
+        let full = serde_json::to_string(trace).expect("trace serialises");
+        let cut = full
+            .find(FIRST_UNHASHED_TRACE_FIELD)
+            .expect("the shaft powers are serialised");
+        text.push_str(&full[..cut]);
+        text.push('}');
     }
     fnv1a(&text)
 }

@@ -211,8 +211,10 @@ fn design_cell(o: &Outcome, strategy: hevco_sim::control::Strategy) -> String {
         other => other.name().to_uppercase(),
     };
     format!(
-        "{:.1} kW engine · {:.2} kWh battery · {:.1} kW motor · {control}",
-        d.ice_kw, d.batt_kwh, d.em_kw
+        "{:.1} kW engine · {} battery · {:.1} kW motor · {control}",
+        d.ice_kw,
+        o.battery_words(),
+        d.em_kw
     )
 }
 
@@ -372,6 +374,9 @@ pub fn report_html(result: &StudyResult, tables_md: &str, svgs: &[(&str, &str)])
     };
     let _ = writeln!(out, "<dt>Constraints before</dt><dd>{}</dd>", flags(b));
     let _ = writeln!(out, "<dt>Constraints after</dt><dd>{}</dd>", flags(a));
+    if let Some(words) = result.not_required_words() {
+        let _ = writeln!(out, "<dt>Not required</dt><dd>{}</dd>", escape(&words));
+    }
     let binding = if result.binding_constraints.is_empty() {
         "none (no bound or constraint limits the optimum)".to_string()
     } else {

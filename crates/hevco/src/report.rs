@@ -159,8 +159,8 @@ impl RunReport {
         );
         let _ = writeln!(
             t,
-            "design: engine {:.1} kW ({}), motor {:.1} kW ({}), battery {:.2} kWh = {} cells",
-            d.ice_kw, d.engine_map, d.em_kw, d.motor_map, d.batt_kwh_pack, d.n_cells
+            "design: engine {:.1} kW ({}), motor {:.1} kW ({}), battery {:.2} kWh = {} cells (asked {:.2})",
+            d.ice_kw, d.engine_map, d.em_kw, d.motor_map, d.batt_kwh_pack, d.n_cells, d.batt_kwh
         );
         let _ = writeln!(t, "controller: {}", self.controller.describe());
         let _ = writeln!(t);

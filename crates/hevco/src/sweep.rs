@@ -104,8 +104,9 @@ pub struct SweepPoint {
     /// Best τ found, s.
     pub tau_s: f64,
     /// The other rule parameters of that control (tuned or not): with τ and the sizes, the point's
-    /// run (`hevco simulate --from sweep.csv --row N` replays it).
-    #[serde(default)]
+    /// run (`hevco simulate --from sweep.csv --row N` replays it). Flattened: one key per parameter,
+    /// as the CSV's columns.
+    #[serde(default, flatten)]
     pub control: RuleControl,
     /// Fuel, L/100 km.
     pub fuel_l_per_100km: f64,

@@ -250,6 +250,7 @@ fn grid() -> Vec<SweepPoint> {
                     batt_kwh: batt,
                     em_kw: em,
                     tau_s: 10.0,
+                    control: hevco::control::RuleControl::default(),
                     fuel_l_per_100km: 4.0 + ice / 100.0 - batt / 50.0,
                     fuel_l_per_100km_corrected: 4.0 + ice / 100.0 - batt / 50.0,
                     cost_eur: 100.0 * ice + 400.0 * batt + 30.0 * em,

@@ -42,8 +42,10 @@ pub(super) fn codesign_markdown(result: &StudyResult) -> String {
     let (f, q) = (&s.fixed_control, &s.after);
     let size = |o: &Outcome| {
         format!(
-            "{:.1} kW / {:.2} kWh / {:.1} kW",
-            o.design.ice_kw, o.design.batt_kwh, o.design.em_kw
+            "{:.1} kW / {} / {:.1} kW",
+            o.design.ice_kw,
+            o.battery_words(),
+            o.design.em_kw
         )
     };
     let _ = writeln!(

@@ -80,6 +80,12 @@ pub fn tables_markdown(result: &StudyResult, bounds: &Bounds) -> String {
         mark(b.all_ok),
         mark(a.all_ok)
     );
+    if let Some(words) = result.not_required_words() {
+        let _ = writeln!(
+            t,
+            "Not required by this study (so not in \"all satisfied\"): {words}.\n"
+        );
+    }
     t.push_str(&measured_line(result));
     let _ = writeln!(
         t,
@@ -138,11 +144,11 @@ pub fn tables_markdown(result: &StudyResult, bounds: &Bounds) -> String {
     );
     let _ = writeln!(
         t,
-        "| Cap_Batt (kWh) | Battery pack size | {} | {} | {:.2} | {:.2} |{}",
+        "| Cap_Batt (kWh) | Battery pack size, as built | {} | {} | {} | {} |{}",
         bounds.batt_kwh[0],
         bounds.batt_kwh[1],
-        b.design.batt_kwh,
-        a.design.batt_kwh,
+        b.battery_words().replacen(" kWh", "", 1),
+        a.battery_words().replacen(" kWh", "", 1),
         paper_col(p.1)
     );
     let _ = writeln!(

@@ -130,3 +130,58 @@ impl DpReference {
         }
     }
 }
+
+impl StudyResult {
+    /// What this study did not require, beside "all satisfied": the performance requirements when
+    /// off (with what the optimum would miss against their figures) and the mass model when off.
+    /// `None` when both are on.
+    pub fn not_required_words(&self) -> Option<String> {
+        let mut items = Vec::new();
+        let p = &self.performance_requirements;
+        if !p.enabled {
+            let perf = &self.after.performance;
+            let mut misses = Vec::new();
+            match perf.accel_0_100_s {
+                Some(t) if p.accel_0_100_s_max > 0.0 && t > p.accel_0_100_s_max => {
+                    misses.push(format!("0–100 km/h {t:.2} s > {} s", p.accel_0_100_s_max));
+                }
+                None if p.accel_0_100_s_max > 0.0 => misses.push("100 km/h not reached".to_string()),
+                _ => {}
+            }
+            for (what, value, min, unit) in [
+                (
+                    "top speed, engine alone",
+                    perf.top_speed_ice_kmh,
+                    p.top_speed_ice_kmh_min,
+                    "km/h",
+                ),
+                (
+                    "top speed, hybrid",
+                    perf.top_speed_hybrid_kmh,
+                    p.top_speed_hybrid_kmh_min,
+                    "km/h",
+                ),
+                ("gradeability", perf.gradeability_pct, p.gradeability_pct_min, "%"),
+            ] {
+                if min > 0.0 && value < min {
+                    misses.push(format!("{what} {value:.2} {unit} < {min} {unit}"));
+                }
+            }
+            items.push(format!(
+                "the performance requirements (`[performance] enabled = false`; against their figures the optimum {})",
+                if misses.is_empty() {
+                    "would meet them".to_string()
+                } else {
+                    format!("would miss {}", misses.join(", "))
+                }
+            ));
+        }
+        if !self.mass_model {
+            items.push(format!(
+                "the mass model (`[mass] enabled = false`: {:.0} kg whatever the sizes)",
+                self.after.mass_kg
+            ));
+        }
+        (!items.is_empty()).then(|| items.join("; "))
+    }
+}

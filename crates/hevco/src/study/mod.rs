@@ -369,6 +369,8 @@ impl Study {
                 .enabled
                 .then(|| self.performance_violations(&perf).is_empty()),
             performance_required: self.config.performance.enabled,
+            batt_kwh_pack: vehicle.pack.energy_kwh(),
+            n_cells: vehicle.pack.n_cells(),
             per_cycle,
             summary: mix.summaries[0].clone(),
         })

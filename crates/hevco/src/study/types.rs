@@ -106,6 +106,14 @@ pub struct Outcome {
     /// True when the performance requirements are constraints (`[performance] enabled = true`).
     #[serde(default)]
     pub performance_required: bool,
+    /// The pack as built: its energy at nominal voltage from its whole cells, kWh (the design's
+    /// `batt_kwh` is the energy asked for; the cost and the runs use this one). 0 in results written
+    /// before it existed.
+    #[serde(default)]
+    pub batt_kwh_pack: f64,
+    /// Cells in the pack.
+    #[serde(default)]
+    pub n_cells: usize,
     /// Figures per cycle (one entry unless the study mixes cycles).
     pub per_cycle: Vec<CycleOutcome>,
     /// Full run summary on the primary cycle.
@@ -421,6 +429,18 @@ impl Outcome {
             .map(|c| (c.cycle.as_str(), c.margins.as_slice()))
             .collect();
         binding::mix_margins(&lists)
+    }
+
+    /// "7.26 kWh (144 cells; asked 7.24)": the pack as built, with the energy asked for (only the
+    /// asked energy in results written before the pack was recorded).
+    pub fn battery_words(&self) -> String {
+        if self.n_cells == 0 {
+            return format!("{:.2} kWh", self.design.batt_kwh);
+        }
+        format!(
+            "{:.2} kWh ({} cells; asked {:.2})",
+            self.batt_kwh_pack, self.n_cells, self.design.batt_kwh
+        )
     }
 
     /// The lowest and highest SoC over every cycle.
