@@ -161,7 +161,7 @@ pub fn study_folder(
                 &fig11,
             ),
             (
-                "Convergence of the outer search and the inner τ search of the optimum",
+                "Convergence of the outer search and the inner (control) search of the optimum",
                 &conv,
             ),
         ],

@@ -227,6 +227,9 @@ fn convergence_shows_outer_and_inner_searches() {
         "τ (s",
         "inner evaluations",
         "fuel + penalties",
+        // The inner panels say what was tuned (the default control vector, not τ alone).
+        "8 parameters tuned, τ shown",
+        "objective of each control",
     ]);
 }
 
@@ -301,13 +304,24 @@ fn contour_maps_cost_and_fuel_with_infeasible_cells() {
             "no feasible design",
             "9 with a feasible design",
             "value @ motor kW",
-            "best:",
+            "ringed in red: the best feasible cell",
         ]);
         // 3 infeasible cells crossed with 2 strokes each.
         assert!(p.polylines >= 6, "{} polylines", p.polylines);
     }
-    let p = parse(&contour_svg(&points, Metric::Cost).unwrap());
-    p.assert_texts(&["best: 6.7k at 40 kW, 3 kWh, motor 50 kW"]);
+    let svg = contour_svg(&points, Metric::Cost).unwrap();
+    let p = parse(&svg);
+    p.assert_texts(&["the best feasible cell, 6.7k at 40 kW, 3 kWh, motor 50 kW"]);
+    // The key of the ring sits outside the map: below the x axis's description, not over a cell.
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let y_of = |needle: &str| -> f64 {
+        doc.descendants()
+            .find(|n| n.tag_name().name() == "text" && n.text().is_some_and(|t| t.contains(needle)))
+            .and_then(|n| n.attribute("y"))
+            .and_then(|y| y.parse().ok())
+            .unwrap_or_else(|| panic!("no text {needle}"))
+    };
+    assert!(y_of("ringed in red") > y_of("engine power (kW)"));
 }
 
 #[test]
@@ -318,7 +332,7 @@ fn contour_with_one_value_per_axis_or_no_points_is_valid() {
         .collect();
     assert_eq!(one.len(), 2);
     let p = parse(&contour_svg(&one, Metric::Fuel).expect("draws"));
-    p.assert_texts(&["1 × 1 cells", "best:"]);
+    p.assert_texts(&["1 × 1 cells", "ringed in red: the best feasible cell"]);
     let column: Vec<SweepPoint> = grid().into_iter().filter(|p| p.ice_kw == 50.0).collect();
     parse(&contour_svg(&column, Metric::Cost).expect("draws"));
     let p = parse(&contour_svg(&[], Metric::Cost).expect("draws"));

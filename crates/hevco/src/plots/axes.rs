@@ -23,14 +23,6 @@ pub(super) fn keyed(range: Range<f64>, keys: Vec<f64>) -> Keyed {
     }
 }
 
-/// A linear axis over `range` with plotters' default ticks and light mesh lines.
-pub(super) fn auto(range: Range<f64>) -> Keyed {
-    Keyed {
-        inner: range.into(),
-        keys: None,
-    }
-}
-
 impl Ranged for Keyed {
     type FormatOption = NoDefaultFormatting;
     type ValueType = f64;
@@ -160,6 +152,8 @@ pub(super) struct YAxis {
     pub(super) range: Range<f64>,
     pub(super) ticks: Vec<f64>,
     step: f64,
+    /// A tick added at a value of interest (plot space), labelled with three significant digits.
+    marked: Option<f64>,
 }
 
 impl YAxis {
@@ -190,6 +184,7 @@ impl YAxis {
                 range,
                 ticks,
                 step: 0.0,
+                marked: None,
             }
         } else {
             let range = padded(data, 0.05, (0.0, 1.0));
@@ -199,6 +194,7 @@ impl YAxis {
                 range,
                 ticks,
                 step,
+                marked: None,
             }
         }
     }
@@ -216,8 +212,26 @@ impl YAxis {
         }
     }
 
+    /// A log axis with a tick at `value` (the final value of a search) unless one is within a
+    /// twelfth of a decade (a factor 1.21) of it; a linear axis as it is.
+    pub(super) fn with_tick_near(mut self, value: f64) -> Self {
+        let t = self.map(value);
+        let near = self.ticks.iter().any(|k| (k - t).abs() < 1.0 / 12.0);
+        if self.log && t.is_finite() && self.range.contains(&t) && !near {
+            self.ticks.push(t);
+            self.ticks.sort_by(f64::total_cmp);
+            self.marked = Some(t);
+        }
+        self
+    }
+
     /// The label of the tick at plot-space position `t`.
     pub(super) fn label(&self, t: f64) -> String {
+        if self.marked.is_some_and(|m| (m - t).abs() < 1e-12) {
+            let v = 10f64.powf(t);
+            let decimals = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+            return fmt_tick(v, 10f64.powi(-(decimals as i32)));
+        }
         if self.log {
             let v = 10f64.powf(t);
             let step = 10f64.powf(t.floor());
@@ -251,6 +265,27 @@ mod tests {
         assert_eq!(fmt_tick(4.5, 0.5), "4.5");
         assert_eq!(fmt_tick(-3.0, 1.0), "-3");
         assert_eq!(fmt_tick(1000.0, 100.0), "1000");
+    }
+
+    #[test]
+    fn a_log_axis_gets_a_labelled_tick_near_the_final_value() {
+        let axis = YAxis::new(Some((14_000.0, 90_000.0)), 5.0);
+        assert!(axis.log);
+        let final_value = 14_834.0_f64;
+        assert!(!axis
+            .ticks
+            .iter()
+            .any(|t| (t - final_value.log10()).abs() < 1.0 / 12.0));
+        let axis = axis.with_tick_near(final_value);
+        let t = final_value.log10();
+        assert!(axis.ticks.contains(&t), "{:?}", axis.ticks);
+        assert_eq!(axis.label(t), fmt_tick(14_834.0, 1.0));
+        let small = YAxis::new(Some((2.8, 900.0)), 5.0).with_tick_near(2.839);
+        assert_eq!(small.label(2.839f64.log10()), "2.84");
+        // A tick already near it: nothing added.
+        let near = YAxis::new(Some((1.0, 1000.0)), 5.0);
+        let n = near.ticks.len();
+        assert_eq!(near.with_tick_near(1.01).ticks.len(), n);
     }
 
     #[test]

@@ -9,7 +9,7 @@ use crate::sweep::SweepPoint;
 
 use super::axes::{finite_range, fmt_tick, keyed, linear_ticks, padded};
 use super::panel::{
-    build_panel, legend, no_data_suffix, render_figure, Area, Axis, Grid, Margins, PanelStyle, C_GREY, FONT,
+    build_panel, no_data_suffix, render_figure, Area, Axis, Grid, Margins, PanelStyle, C_GREY, FONT,
 };
 use super::PlotError;
 
@@ -140,21 +140,31 @@ pub fn contour_svg(points: &[SweepPoint], metric: Metric) -> Result<String, Plot
         "{} over the sizes ({em_text}; feasible designs only)",
         metric.title()
     );
-    render_figure((1100, 760), Some((&title, 22)), |page| {
+    render_figure((1100, 790), Some((&title, 22)), |page| {
         let (main, bar) = page.split_horizontally(950);
-        map_panel(&main, &cells, metric, &scale, points.is_empty())?;
+        // The best cell's key goes in a strip below the map, outside the data.
+        let (_, height) = main.dim_in_pixel();
+        let (map, note) = main.split_vertically(height.saturating_sub(30));
+        if let Some(text) = map_panel(&map, &cells, metric, &scale, points.is_empty())? {
+            note.draw(&Rectangle::new(
+                [(90, 8), (106, 20)],
+                RGBColor(255, 40, 40).stroke_width(3),
+            ))?;
+            note.draw(&Text::new(text, (114, 6), (FONT, 14).into_font()))?;
+        }
         colour_bar(&bar, metric, &scale)
     })
 }
 
-/// The cells coloured on `scale`, crossed where infeasible, the best one ringed.
+/// The cells coloured on `scale`, crossed where infeasible, the best one ringed; the key of the
+/// ring (drawn by the caller outside the map), when there is a best cell.
 fn map_panel(
     area: &Area<'_>,
     cells: &Cells,
     metric: Metric,
     scale: &std::ops::Range<f64>,
     no_points: bool,
-) -> Result<(), PlotError> {
+) -> Result<Option<String>, PlotError> {
     let (xs, ys) = (&cells.xs, &cells.ys);
     let (nx, ny) = (xs.len(), ys.len());
     let (v_lo, v_hi) = (scale.start, scale.end);
@@ -254,26 +264,18 @@ fn map_panel(
     if let Some((k, (v, em))) = best_cell {
         let (i, j) = (k % nx, k / nx);
         let (dx, dy) = ((ex[i + 1] - ex[i]) * 0.04, (ey[j + 1] - ey[j]) * 0.04);
-        chart
-            .draw_series(std::iter::once(Rectangle::new(
-                [(ex[i] + dx, ey[j] + dy), (ex[i + 1] - dx, ey[j + 1] - dy)],
-                RGBColor(255, 40, 40).stroke_width(4),
-            )))?
-            .label(format!(
-                "best: {} at {} kW, {} kWh, motor {em:.0} kW",
-                metric.cell_label(v),
-                xs[i],
-                ys[j]
-            ))
-            .legend(|(x, y)| {
-                Rectangle::new(
-                    [(x, y - 6), (x + 16, y + 6)],
-                    RGBColor(255, 40, 40).stroke_width(3),
-                )
-            });
-        legend(&mut chart, SeriesLabelPosition::UpperRight, 0.9)?;
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(ex[i] + dx, ey[j] + dy), (ex[i + 1] - dx, ey[j + 1] - dy)],
+            RGBColor(255, 40, 40).stroke_width(4),
+        )))?;
+        return Ok(Some(format!(
+            "ringed in red: the best feasible cell, {} at {} kW, {} kWh, motor {em:.0} kW",
+            metric.cell_label(v),
+            xs[i],
+            ys[j]
+        )));
     }
-    Ok(())
+    Ok(None)
 }
 
 /// The colour bar: `scale` in 64 viridis bands, with its ticks.

@@ -83,7 +83,8 @@ fn outer_panel(area: &super::panel::Area<'_>, result: &StudyResult) -> Result<()
             finite_range(evaluated.iter().map(|p| p.1)),
         ),
         5.0,
-    );
+    )
+    .with_tick_near(outer_best.last().map_or(f64::NAN, |p| p.1));
     let outer_x = padded(
         finite_range(
             outer_best
@@ -139,7 +140,15 @@ fn shown(axis: &YAxis, y: f64) -> Option<f64> {
     (y.is_finite() && axis.range.contains(&y)).then_some(y)
 }
 
-/// The inner τ search of the optimum: τ tried with the τ of the best so far (middle), and the
+/// " (8 parameters tuned, τ shown)" when the inner search tuned more than τ, else nothing.
+fn tuned_words(result: &StudyResult) -> String {
+    match result.control_tuned.len() {
+        0 | 1 => String::new(),
+        n => format!(" ({n} parameters tuned, τ shown)"),
+    }
+}
+
+/// The inner search of the optimum: τ tried with the τ of the best so far (middle), and the
 /// objective of each τ tried with the best so far (right).
 fn inner_panels(
     tau_area: &super::panel::Area<'_>,
@@ -152,13 +161,18 @@ fn inner_panels(
         0.02,
         (0.0, 1.0),
     );
-    let tau_y = YAxis::new(finite_range(inner.iter().map(|p| p.tau.s())), 1.0);
+    let final_tau = inner
+        .iter()
+        .min_by(|a, b| a.objective.total_cmp(&b.objective))
+        .map_or(f64::NAN, |p| p.tau.s());
+    let tau_y = YAxis::new(finite_range(inner.iter().map(|p| p.tau.s())), 1.0).with_tick_near(final_tau);
     let inner_obj: Vec<f64> = inner
         .iter()
         .map(|p| p.objective)
         .filter(|v| *v < UNBUILDABLE_OBJECTIVE)
         .collect();
-    let obj_y = YAxis::new(finite_range(inner_obj.iter().copied()), 5.0);
+    let obj_y = YAxis::new(finite_range(inner_obj.iter().copied()), 5.0)
+        .with_tick_near(inner.last().map_or(f64::NAN, |p| p.best_objective));
     // τ of the best so far.
     let mut best_tau = Vec::new();
     let mut best_inner = f64::INFINITY;
@@ -178,7 +192,8 @@ fn inner_panels(
         tau_area,
         &INNER_PANEL,
         Some(format!(
-            "Inner search of the optimum: τ{}",
+            "Inner search of the optimum{}: τ{}",
+            tuned_words(result),
             no_data_suffix(inner.is_empty())
         )),
         Axis::linear(&inner_x, 6.0, "inner evaluations"),
@@ -211,7 +226,12 @@ fn inner_panels(
         obj_area,
         &INNER_PANEL,
         Some(format!(
-            "Inner search of the optimum: objective{}",
+            "Inner search of the optimum: objective of each {}{}",
+            if result.control_tuned.len() > 1 {
+                "control"
+            } else {
+                "τ"
+            },
             no_data_suffix(inner.is_empty())
         )),
         Axis::linear(&inner_x, 6.0, "inner evaluations"),
@@ -221,7 +241,11 @@ fn inner_panels(
         .draw_series(inner.iter().filter_map(|p| {
             shown(&obj_y, p.objective).map(|y| Circle::new(((p.evaluation + 1) as f64, y), 3, C_ICE.filled()))
         }))?
-        .label("objective of τ tried")
+        .label(if result.control_tuned.len() > 1 {
+            "objective of the control tried"
+        } else {
+            "objective of τ tried"
+        })
         .legend(dot_swatch(4, C_ICE));
     let best_obj: Vec<(f64, f64)> = inner
         .iter()
