@@ -375,7 +375,11 @@ pub fn report_html(result: &StudyResult, tables_md: &str, svgs: &[(&str, &str)])
     let _ = writeln!(out, "<dt>Constraints before</dt><dd>{}</dd>", flags(b));
     let _ = writeln!(out, "<dt>Constraints after</dt><dd>{}</dd>", flags(a));
     if let Some(words) = result.not_required_words() {
-        let _ = writeln!(out, "<dt>Not required</dt><dd>{}</dd>", escape(&words));
+        let _ = writeln!(
+            out,
+            "<dt>Not required</dt><dd>{}</dd>",
+            escape(&words.replace('`', ""))
+        );
     }
     let binding = if result.binding_constraints.is_empty() {
         "none (no bound or constraint limits the optimum)".to_string()

@@ -179,6 +179,9 @@ fn headline_table(paper: &StudyResult, bms: &StudyResult) -> String {
         s("84 / 9 / 97"),
         s("75 / 7 / 80"),
     ]);
+    // The pack as built (whole cells), what the runs and the cost use.
+    let pack = |o: &hevco::study::Outcome| format!("{} kWh ({} cells)", num(o.batt_kwh_pack, 2), o.n_cells);
+    row([s("battery as built"), pack(b), pack(a), pack(ab), s("—"), s("—")]);
     let control = |d: &hevco::study::DesignPoint| {
         let c = &d.control;
         format!(
@@ -213,10 +216,31 @@ fn headline_table(paper: &StudyResult, bms: &StudyResult) -> String {
             "fuel (L/100 km)",
             fuel_before,
             [
-                (a.fuel_l_per_100km, 2, paper.improvement_pct.fuel),
-                (ab.fuel_l_per_100km, 2, bms.improvement_pct.fuel),
+                (a.fuel_l_per_100km, 2, paper.improvement_pct.fuel_raw),
+                (ab.fuel_l_per_100km, 2, bms.improvement_pct.fuel_raw),
             ],
             ["5.1", "4.8 (−5 %)"],
+        ),
+        (
+            "fuel, charge-corrected (L/100 km)",
+            format!(
+                "{} (`paper`), {} (`bms`)",
+                num(b.fuel_l_per_100km_corrected, 2),
+                num(bb.fuel_l_per_100km_corrected, 2)
+            ),
+            [
+                (
+                    a.fuel_l_per_100km_corrected,
+                    2,
+                    paper.improvement_pct.fuel_corrected,
+                ),
+                (
+                    ab.fuel_l_per_100km_corrected,
+                    2,
+                    bms.improvement_pct.fuel_corrected,
+                ),
+            ],
+            ["—", "—"],
         ),
         (
             "powertrain cost (€)",
@@ -238,6 +262,17 @@ fn headline_table(paper: &StudyResult, bms: &StudyResult) -> String {
             s(paper_figures[1]),
         ]);
     }
+    // Which fuel figure the study's headline compares (charge-corrected when a side is not
+    // charge-sustaining).
+    let basis = |r: &StudyResult| r.fuel_basis_words();
+    row([
+        s("headline fuel improvement on"),
+        s(""),
+        basis(paper),
+        basis(bms),
+        s("raw"),
+        s("raw"),
+    ]);
     row([
         s("charge sustaining \\|ΔSoC\\| < 0.3 %"),
         format!(
