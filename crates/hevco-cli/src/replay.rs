@@ -1,17 +1,18 @@
 //! `hevco simulate --from`: a design of a results folder replayed exactly, with the folder's
 //! config.toml (configuration, cycles, maps, controller): a study's `before` or `after` (`--from
 //! RESULT.json --which`), or one data row of a CSV that carries the whole control vector (`--from
-//! sweep.csv|history.csv|pareto.csv --row N`, N counting the data rows from 1).
+//! sweep.csv|history.csv|pareto.csv --row N`, N counting the data rows from 1); the input files and
+//! maps of a simulate run (`input_files`, `maps`), which `simulate.rs` shares.
 
 use std::path::Path;
 
 use anyhow::{Context, Result};
 
+use hevco::config::Config;
 use hevco::control::RuleControl;
 use hevco::study::{DesignPoint, Study};
 use hevco_sim::ems::Tau;
 
-use crate::simulate::{input_files, maps};
 use crate::{inputs, CommonArgs};
 
 /// The study and design point of a replay, what it is (`after`, `row 3 of sweep.csv`) with the fuel
@@ -204,4 +205,24 @@ fn study_beside(
     let (engine, motor) = maps(&common, &config)?;
     let study = Study::with_cycles(config, engine, motor, cycles)?;
     Ok((study, files))
+}
+
+/// The files a run of `common` with `config` reads (no output may be one of them).
+pub(crate) fn input_files(common: &CommonArgs, config: &Config) -> Result<crate::safety::Inputs> {
+    let specs = inputs::cycle_specs(&common.cycle, config, common.config.as_deref())?;
+    Ok(crate::input_files(common, config, &specs))
+}
+
+type Maps = (
+    std::sync::Arc<hevco_sim::engine::EngineMap>,
+    std::sync::Arc<hevco_sim::motor::MotorMap>,
+);
+
+/// The engine and motor maps: the flags, else the config's `[maps]`, else the defaults.
+pub(crate) fn maps(common: &CommonArgs, config: &Config) -> Result<Maps> {
+    let (engine, motor) = common.map_paths(config);
+    Ok((
+        inputs::engine_map(engine.as_deref(), config.maps.engine_efficiency_scale)?,
+        inputs::motor_map(motor.as_deref())?,
+    ))
 }

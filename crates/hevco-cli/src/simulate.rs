@@ -16,6 +16,7 @@ use hevco::study::{DesignPoint, Study};
 use hevco_sim::control::Strategy;
 use hevco_sim::ems::Tau;
 
+use crate::replay::{input_files, maps};
 use crate::{in_range, inputs, output, CommonArgs, Outcome};
 
 #[derive(Debug, Args)]
@@ -133,26 +134,6 @@ fn simulate_cycles(common: &CommonArgs, config: &Config) -> Result<Vec<(hevco_si
         }
     }
     inputs::cycles(&common.cycle, config, common.config.as_deref())
-}
-
-/// The files a run of `common` with `config` reads (no output may be one of them).
-pub(crate) fn input_files(common: &CommonArgs, config: &Config) -> Result<crate::safety::Inputs> {
-    let specs = inputs::cycle_specs(&common.cycle, config, common.config.as_deref())?;
-    Ok(crate::input_files(common, config, &specs))
-}
-
-type Maps = (
-    std::sync::Arc<hevco_sim::engine::EngineMap>,
-    std::sync::Arc<hevco_sim::motor::MotorMap>,
-);
-
-/// The engine and motor maps: the flags, else the config's `[maps]`, else the defaults.
-pub(crate) fn maps(common: &CommonArgs, config: &Config) -> Result<Maps> {
-    let (engine, motor) = common.map_paths(config);
-    Ok((
-        inputs::engine_map(engine.as_deref(), config.maps.engine_efficiency_scale)?,
-        inputs::motor_map(motor.as_deref())?,
-    ))
 }
 
 pub fn run(a: SimulateArgs) -> Result<Outcome> {
