@@ -79,7 +79,9 @@ Examples:
   hevco optimize --seed 7 -j 2 --out results-seed7
   hevco optimize --config study.toml --outer-evaluations 400 --inner-evaluations 60 --json")]
     Optimize(OptimizeArgs),
-    /// Evaluate a full grid of sizes, each with its own τ search, and write a CSV and contour plots.
+    /// Evaluate a full grid of sizes, each with its own control search (the study's inner search;
+    /// --tau-only: τ alone), and write a CSV (every row replayable with `simulate --from sweep.csv
+    /// --row N`) and contour plots.
     #[command(after_help = "\
 Examples:
   hevco sweep --ice-kw 30:120:10 --batt-kwh 3:20:1 --em-kw 50:120:10     results in results-sweep/

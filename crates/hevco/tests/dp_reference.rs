@@ -31,7 +31,10 @@ fn reference(toml: &str) -> Option<hevco::study::DpReference> {
 fn the_reference_reads_its_own_section_and_the_old_bool() {
     let default = reference("").expect("on by default");
     assert_eq!(reference("dp_reference = true\n"), Some(default.clone()));
-    assert_eq!(reference("[dp_reference]\nenabled = true\n"), Some(default.clone()));
+    assert_eq!(
+        reference("[dp_reference]\nenabled = true\n"),
+        Some(default.clone())
+    );
     assert_eq!(reference("dp_reference = false\n"), None);
     assert_eq!(reference("[dp_reference]\nenabled = false\n"), None);
     let coarse = reference("[dp_reference]\nn_soc = 51\n").expect("on");

@@ -5,8 +5,8 @@
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use hevco_sim::sim::{Trace, TRACE_COLUMNS};
 use hevco_sim::results::{SiColumn, TraceCell};
+use hevco_sim::sim::{Trace, TRACE_COLUMNS};
 
 /// Trace columns: the CLI's CSV columns (units in the names, mode by name) and the raw SI arrays.
 pub(crate) fn trace_dicts<'py>(
@@ -44,7 +44,9 @@ pub(crate) fn trace_dicts<'py>(
         }
         match (c.si)(t) {
             SiColumn::F64(v) => si.set_item(c.si_name, v.to_vec())?,
-            SiColumn::U8(v) => si.set_item(c.si_name, v.iter().map(|x| u32::from(*x)).collect::<Vec<u32>>())?,
+            SiColumn::U8(v) => {
+                si.set_item(c.si_name, v.iter().map(|x| u32::from(*x)).collect::<Vec<u32>>())?
+            }
         }
     }
     Ok((csv, si))
