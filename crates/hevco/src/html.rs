@@ -211,8 +211,10 @@ fn design_cell(o: &Outcome, strategy: hevco_sim::control::Strategy) -> String {
         other => other.name().to_uppercase(),
     };
     format!(
-        "{:.1} kW engine · {:.2} kWh battery · {:.1} kW motor · {control}",
-        d.ice_kw, d.batt_kwh, d.em_kw
+        "{:.1} kW engine · {} battery · {:.1} kW motor · {control}",
+        d.ice_kw,
+        o.battery_words(),
+        d.em_kw
     )
 }
 
@@ -275,6 +277,13 @@ pub fn report_html(result: &StudyResult, tables_md: &str, svgs: &[(&str, &str)])
             "<p class=\"warn\">The search was interrupted by the user; the best design found so far is shown.</p>\n",
         );
     }
+    if let Some(caveat) = result.comparison_caveat() {
+        let _ = writeln!(
+            out,
+            "<p class=\"warn\">Before and after are compared although {}.</p>",
+            escape(&caveat)
+        );
+    }
     if !result.feasible_found {
         out.push_str(
             "<p class=\"warn\">No feasible design was found: every design evaluated breaks at least one constraint. \
@@ -286,15 +295,21 @@ pub fn report_html(result: &StudyResult, tables_md: &str, svgs: &[(&str, &str)])
     out.push_str("<div class=\"cards\">\n");
     let fuel = result.improvement_pct.fuel;
     let cost = result.improvement_pct.cost;
+    let basis = result.improvement_pct.fuel_basis;
     let _ = writeln!(
         out,
-        "<div class=\"card\"><div class=\"k\">Fuel consumption, before → after</div>\
+        "<div class=\"card\"><div class=\"k\">Fuel consumption{}, before → after</div>\
          <div class=\"v\">{:.2} → {:.2} L/100 km</div>\
-         <div class=\"d\">improvement <span class=\"{}\">{}</span></div></div>",
-        b.fuel_l_per_100km,
-        a.fuel_l_per_100km,
+         <div class=\"d\">improvement <span class=\"{}\">{}</span> on {}</div></div>",
+        match basis {
+            crate::objective::FuelBasis::Raw => "",
+            crate::objective::FuelBasis::Corrected => " (charge-corrected)",
+        },
+        b.fuel_on(basis),
+        a.fuel_on(basis),
         class(fuel),
-        pct(fuel)
+        pct(fuel),
+        escape(&result.fuel_basis_words())
     );
     let _ = writeln!(
         out,
@@ -359,6 +374,13 @@ pub fn report_html(result: &StudyResult, tables_md: &str, svgs: &[(&str, &str)])
     };
     let _ = writeln!(out, "<dt>Constraints before</dt><dd>{}</dd>", flags(b));
     let _ = writeln!(out, "<dt>Constraints after</dt><dd>{}</dd>", flags(a));
+    if let Some(words) = result.not_required_words() {
+        let _ = writeln!(
+            out,
+            "<dt>Not required</dt><dd>{}</dd>",
+            escape(&words.replace('`', ""))
+        );
+    }
     let binding = if result.binding_constraints.is_empty() {
         "none (no bound or constraint limits the optimum)".to_string()
     } else {
