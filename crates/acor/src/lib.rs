@@ -78,6 +78,7 @@
 //! assert!(sol.evaluations <= 10_000);
 //! ```
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
 mod archive;
 mod error;

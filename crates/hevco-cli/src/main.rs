@@ -5,6 +5,7 @@
 //! Exit status: 0 success, 1 the study ran but found no feasible design, 2 usage or input error,
 //! 130 interrupted (Ctrl-C) after writing the best design so far, 141 standard output closed early
 //! (`| head`): hevco stops quietly, as a program killed by SIGPIPE would.
+#![forbid(unsafe_code)]
 
 mod calibrate;
 mod cycles;

@@ -304,6 +304,7 @@ impl Cell {
     #[inline(always)]
     fn nodes_located(&self, (i, f): (usize, f64)) -> [f64; 4] {
         let i = i.min(self.last_cell);
+        debug_assert!(i + 1 < self.nodes.len(), "cell {i} of {} nodes", self.nodes.len());
         // SAFETY: i ≤ len − 2 and `nodes` has len entries (one per SoC breakpoint, at least two).
         let (a, b) = unsafe { (self.nodes.get_unchecked(i), self.nodes.get_unchecked(i + 1)) };
         [

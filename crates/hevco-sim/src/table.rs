@@ -150,6 +150,10 @@ impl Axis {
                 // truncation one compare and one `cvttsd2si`.
                 let pos = (x - x0) * inv;
                 if pos < self.last_cell_f {
+                    debug_assert!(
+                        (0.0..self.last_cell_f).contains(&pos),
+                        "position {pos} outside the axis"
+                    );
                     // SAFETY: here 0 < pos < len − 2 (x0 < x, and the compare is false for NaN), so pos
                     // is finite and its truncation fits an i64: `to_int_unchecked` is defined for it.
                     unsafe { pos.to_int_unchecked::<i64>() as usize }
@@ -166,6 +170,11 @@ impl Axis {
                 self.search(x)
             }
         };
+        debug_assert!(
+            idx + 1 < self.points.len() && idx < self.inv_width.len(),
+            "cell {idx} of {} points",
+            self.points.len()
+        );
         // SAFETY: idx ≤ last_cell = len − 2 on every path above (the truncation is below last_cell_f
         // and `search` caps at len − 2), and `points` has len entries, `inv_width` len − 1.
         let (lo, inv_width) = unsafe {
@@ -183,6 +192,11 @@ impl Axis {
     #[inline(always)]
     pub(crate) fn locate_from(&self, x: f64, hint: usize) -> (usize, f64) {
         let idx = hint.min(self.last_cell);
+        debug_assert!(
+            idx + 1 < self.points.len() && idx < self.inv_width.len(),
+            "cell {idx} of {} points",
+            self.points.len()
+        );
         // SAFETY: idx ≤ last_cell = len − 2; `points` has len entries, `inv_width` len − 1.
         let (lo, inv_width) = unsafe {
             (
@@ -264,6 +278,11 @@ impl Table1 {
         // Capped so that a cell from another axis can never read out of bounds (a no-op for a cell
         // of this axis, or of one with as many breakpoints): one compare instead of a slice check.
         let i = i.min(self.axis.last_cell);
+        debug_assert!(
+            i + 1 < self.values.len(),
+            "cell {i} of {} values",
+            self.values.len()
+        );
         // SAFETY: i ≤ len − 2 and `values` has len entries (checked in `new`).
         let (y0, y1) = unsafe { (*self.values.get_unchecked(i), *self.values.get_unchecked(i + 1)) };
         y0 + f * (y1 - y0)
@@ -385,6 +404,11 @@ impl Table2 {
         // Capped as in `Table1::eval_located` (a no-op for a cell of this row axis).
         let ix = ix.min(self.x.last_cell);
         let base = ix * ny + iy;
+        debug_assert!(
+            base + ny + 1 < self.values.len(),
+            "cell ({ix}, {iy}) of a {}-value table",
+            self.values.len()
+        );
         // SAFETY: ix ≤ nx − 2 and iy ≤ ny − 2, so base + ny + 1 ≤ (nx − 1)·ny + ny − 1 < nx·ny, the
         // length of `values` (checked in `new`).
         let (z00, z01, z10, z11) = unsafe {

@@ -56,6 +56,14 @@ pub(crate) fn run_loop<P: Controller>(
     demand: &WheelDemand,
     options: &SimOptions,
 ) -> Result<SimResult, SimError> {
+    // `WheelDemand`'s fields are public: a demand built by hand must still pair each step with its time.
+    if demand.time_s.len() != demand.steps.len() {
+        return Err(SimError::invalid(
+            format!("wheel demand of cycle {:?}, time_s", demand.cycle_name),
+            format!("{} times for {} steps", demand.time_s.len(), demand.steps.len()),
+            "one time per step (WheelDemand::new builds them so)",
+        ));
+    }
     // One loop per case, so that the loop without a trace stores nothing to the heap.
     if options.record_trace {
         run_loop_traced::<P, true>(vehicle, policy, &setting, demand, options)

@@ -8,6 +8,7 @@
 //!
 //! This crate knows nothing about terminals or argument parsing; the `hevco` binary does.
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
 pub mod binding;
 pub mod calibrate;

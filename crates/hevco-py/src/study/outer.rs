@@ -6,7 +6,6 @@
 //!
 //! Wall time is measured here (the library reads no clock) and added to the state's `elapsed_s`.
 
-use std::convert::Infallible;
 use std::ops::ControlFlow;
 use std::time::Instant;
 
@@ -118,9 +117,7 @@ pub(crate) fn run(
         }
         match &evaluator {
             Evaluator::Here(pool) => study.execute_with(state, &mut executor, |state, batch| {
-                Ok::<_, Infallible>(
-                    pool.install(|| study.evaluate_batch(&state.history, state.next_index(), batch)),
-                )
+                pool.install(|| study.evaluate_batch(&state.history, state.next_index(), batch))
             }),
             Evaluator::Python(evaluate) => study.execute_with(state, &mut executor, |state, batch| {
                 Python::with_gil(|py| -> PyResult<Vec<core::Evaluation>> {

@@ -371,7 +371,7 @@ impl Study {
     }
 
     /// Evaluates one outer candidate: inner search, then the outer objective at the best τ.
-    pub fn evaluate(&self, index: usize, x: &[f64]) -> Evaluation {
+    pub fn evaluate(&self, index: usize, x: &[f64; 3]) -> Evaluation {
         let design = Design {
             ice_kw: x[0],
             batt_kwh: x[1],
@@ -456,11 +456,30 @@ impl Study {
 
     /// Evaluates the outer candidates `ants` (indices `first`, `first + 1`, …) in parallel; sizes that
     /// `history` or an earlier candidate of the batch already holds are answered from there (marked
-    /// cached), with the numbers a re-evaluation would give.
-    pub fn evaluate_batch(&self, history: &[Evaluation], first: usize, ants: &[Vec<f64>]) -> Vec<Evaluation> {
+    /// cached), with the numbers a re-evaluation would give. A candidate that is not three sizes
+    /// (`[ice_kw, batt_kwh, em_kw]`) is [`StudyError::Batch`].
+    pub fn evaluate_batch(
+        &self,
+        history: &[Evaluation],
+        first: usize,
+        ants: &[Vec<f64>],
+    ) -> Result<Vec<Evaluation>, StudyError> {
+        let ants = ants
+            .iter()
+            .enumerate()
+            .map(|(j, x)| {
+                <[f64; 3]>::try_from(x.as_slice()).map_err(|_| {
+                    StudyError::Batch(format!(
+                        "candidate {} has {} values; allowed: 3 ([ice_kw, batt_kwh, em_kw])",
+                        first + j,
+                        x.len()
+                    ))
+                })
+            })
+            .collect::<Result<Vec<[f64; 3]>, StudyError>>()?;
         let mut known: std::collections::HashMap<[u64; 3], Evaluation> =
             history.iter().map(|e| (e.design.key(), e.clone())).collect();
-        let mut fresh: Vec<(usize, &Vec<f64>)> = Vec::new();
+        let mut fresh: Vec<(usize, &[f64; 3])> = Vec::new();
         let mut fresh_keys = std::collections::HashSet::new();
         for (j, x) in ants.iter().enumerate() {
             let key = design_key(x);
@@ -490,7 +509,7 @@ impl Study {
             };
             out.push(e);
         }
-        out
+        Ok(out)
     }
 
     /// Bounds of the outer search, in the order (engine kW, battery kWh, motor kW).

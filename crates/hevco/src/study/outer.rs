@@ -182,7 +182,7 @@ impl Study {
     ) -> Result<Termination, StudyError> {
         self.check_state(state)?;
         let run = executor.run(state, |state, batch| {
-            let evaluations = self.evaluate_batch(&state.history, state.next_index(), batch);
+            let evaluations = self.evaluate_batch(&state.history, state.next_index(), batch)?;
             // A batch cut short by the stop flag is not told: the state stays complete.
             if self.stopped() {
                 return Err(StudyError::Interrupted);

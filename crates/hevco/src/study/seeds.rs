@@ -5,14 +5,14 @@
 use super::*;
 
 /// The cache key of a design: the bits of its three sizes.
-pub fn design_key(x: &[f64]) -> [u64; 3] {
+pub fn design_key(x: &[f64; 3]) -> [u64; 3] {
     [x[0].to_bits(), x[1].to_bits(), x[2].to_bits()]
 }
 
 /// The seed of the inner search of the sizes `x`: derived from the study seed and the sizes
 /// themselves, so that the same sizes always get the same control search (what makes the cache
 /// exact, and the result independent of the order of evaluation).
-pub fn design_seed(seed: u64, x: &[f64]) -> u64 {
+pub fn design_seed(seed: u64, x: &[f64; 3]) -> u64 {
     let [a, b, c] = design_key(x);
     derive_seed(derive_seed(derive_seed(seed, a), b), c)
 }
