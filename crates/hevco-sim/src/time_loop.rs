@@ -454,10 +454,15 @@ fn summary(
             value: excursion,
             violation: (excursion - limits.soc_window_eps).max(0.0),
         },
-        c_rate: ConstraintCheck {
-            ok: c_lo >= limits.c_rate_min - 1e-9,
-            value: c_lo,
-            violation: (limits.c_rate_min - c_lo).max(0.0),
+        c_rate: {
+            // Eq. 23 with C_RATE_SLACK for the rounding of a pack clamped at the limit (`bms`); the
+            // violation is counted from the limit, and is nonzero exactly when the check fails.
+            let ok = c_lo >= limits.c_rate_min - C_RATE_SLACK;
+            ConstraintCheck {
+                ok,
+                value: c_lo,
+                violation: if ok { 0.0 } else { limits.c_rate_min - c_lo },
+            }
         },
         power_demand_met: PowerDemandCheck {
             ok: unmet_steps == 0,
@@ -508,6 +513,10 @@ fn summary(
         fuel_l_per_100km_corrected: per_100km(fuel_g_corrected),
     }
 }
+
+/// How far below eq. 23's limit (1/h) the lowest C-rate may round and still meet it: a pack clamped at
+/// the limit (`bms`) lands within a few ulps of it.
+pub const C_RATE_SLACK: f64 = 1e-9;
 
 fn check(value: f64, limit: f64) -> ConstraintCheck {
     ConstraintCheck {

@@ -19,11 +19,16 @@
 //! The cases cover every rule branch (the test checks that every mode occurs), the unmet-power path
 //! (an absurd design), SoC starts below and above the window, the shared cycles (1 Hz) and a cycle with
 //! a non-uniform time step and grade, and the ADVISOR reference maps (non-default axes).
+//!
+//! Those cases run the `bms` formulation (the golden table predates the `paper` default); the `paper`
+//! formulation has its own table (`EXPECTED_PAPER`): every built-in cycle, every named design, the
+//! paper's rules at three τ and a low SoC₀, and a tuned control vector. Its behaviour, independent of
+//! the bits, is checked by `tests/paper_formulation.rs`.
 
 mod common;
 
 use hevco_sim::cycle::DriveCycle;
-use hevco_sim::ems::{EmsParams, Mode, RuleParams};
+use hevco_sim::ems::{EmsParams, Formulation, Mode, RuleParams, Tau};
 use hevco_sim::maps::{default_engine_map, default_motor_map, engine_map_from_toml, motor_map_from_toml};
 use hevco_sim::sim::{simulate, SimOptions, SimResult};
 use hevco_sim::transmission::TransmissionParams;
@@ -177,6 +182,65 @@ fn run_cases() -> (String, [f64; 7]) {
     (table, modes)
 }
 
+/// The `paper` formulation (the default) on every built-in cycle: each design with the paper's rules at
+/// three τ and SoC₀ 0.70 (the SoC hysteresis charging from the start), and with a tuned control vector
+/// (load floor and cap, switch-off ratio, braking charge at speed, the charging hysteresis moved); the
+/// trace on the paper's before design. Returns the table and the time per mode over all cases.
+fn run_paper_cases() -> (String, [f64; 7]) {
+    let vector = RuleParams {
+        tau: Tau::from_s(1.0),
+        engine_on_fraction: 0.2,
+        engine_min_load_fraction: 0.365,
+        engine_max_load_fraction: 0.7,
+        charge_trigger_soc: 0.6,
+        charge_c_rate: 0.25,
+        engine_off_ratio: 0.7,
+        brake_charge_fraction: 0.2,
+        ..RuleParams::default()
+    };
+    let ems_variants: Vec<(String, EmsParams)> = [1.0, 20.0, 300.0]
+        .iter()
+        .map(|tau| (format!("tau{tau}"), common::ems_paper(*tau)))
+        .chain([
+            (
+                "tau20_soc0.70".to_string(),
+                common::ems_paper(20.0).with_soc_initial(0.70),
+            ),
+            ("vector".to_string(), EmsParams::from(vector)),
+        ])
+        .collect();
+    let traced = SimOptions {
+        record_trace: true,
+        ..Default::default()
+    };
+    let mut table = String::new();
+    let mut modes = [0.0f64; 7];
+    for builtin in &hevco_sim::cycles::BUILTIN {
+        let cycle = builtin.cycle();
+        for (design_name, design) in common::designs() {
+            let vehicle = common::vehicle(design);
+            for (ems_name, ems) in &ems_variants {
+                assert_eq!(ems.formulation, Formulation::Paper);
+                let options = if design_name == "before_84_9_97" {
+                    &traced
+                } else {
+                    &SimOptions::default()
+                };
+                let result = simulate(&vehicle, ems, &cycle, options).expect("valid run");
+                for (total, t) in modes.iter_mut().zip(result.summary.mode_time_s) {
+                    *total += t;
+                }
+                table.push_str(&format!(
+                    "{}/{design_name}/{ems_name} {:016x}\n",
+                    builtin.name,
+                    digest(&result)
+                ));
+            }
+        }
+    }
+    (table, modes)
+}
+
 /// Hash of the libm functions the model calls (`exp`, `sin`, `cos`, `atan`) over the input ranges it
 /// uses. The recorded hashes hold on a platform whose libm gives these same bits; elsewhere (another
 /// libm, another target) the model itself would differ in the last bits without any code change, so
@@ -201,6 +265,132 @@ fn libm_fingerprint() -> u64 {
 const EXPECTED_LIBM: u64 = 0xb985_600f_0f39_56e8;
 /// Environment variable that lets the test skip (with a warning) on a platform with another libm.
 const SKIP_OTHER_LIBM: &str = "HEVCO_EXACT_RESULTS_OTHER_LIBM";
+/// The `paper` cases ([`run_paper_cases`]), recorded 2026-12-18 with the commit that adds them (issue
+/// 23: the default formulation had no golden). Same rules as [`EXPECTED`]: update only for an intended
+/// change of the model.
+const EXPECTED_PAPER: &str = "\
+nedc/before_84_9_97/tau1 27779ce00b921fe8
+nedc/before_84_9_97/tau20 431bcd45ffa7144e
+nedc/before_84_9_97/tau300 58521bba231ed902
+nedc/before_84_9_97/tau20_soc0.70 f5d1a628f7a3fced
+nedc/before_84_9_97/vector 7aaa053617207602
+nedc/after_75_7_80/tau1 e56c8c005e40cac7
+nedc/after_75_7_80/tau20 58f118d19380c40e
+nedc/after_75_7_80/tau300 f2b57502d0143b0e
+nedc/after_75_7_80/tau20_soc0.70 8a512d47f80f504d
+nedc/after_75_7_80/vector de499b472ea299c4
+nedc/small_30_3_50/tau1 2904ff13dbb50337
+nedc/small_30_3_50/tau20 6db5404e8f33010f
+nedc/small_30_3_50/tau300 3cc7948732f8180a
+nedc/small_30_3_50/tau20_soc0.70 e223b8200d57550a
+nedc/small_30_3_50/vector 84b5cc4716d869be
+nedc/big_120_20_120/tau1 3f168497deebb5c9
+nedc/big_120_20_120/tau20 8963b2d96c1d82ee
+nedc/big_120_20_120/tau300 f829513716a350be
+nedc/big_120_20_120/tau20_soc0.70 e53055ae1645e9ab
+nedc/big_120_20_120/vector b263cd13a191ff8a
+udds/before_84_9_97/tau1 dabc261cd06b2289
+udds/before_84_9_97/tau20 f0646314cc23e5c8
+udds/before_84_9_97/tau300 52368c3d9b274c9a
+udds/before_84_9_97/tau20_soc0.70 b2380b4436f1b4bf
+udds/before_84_9_97/vector e42cc58d2f436ce4
+udds/after_75_7_80/tau1 3c7bee7d8e3846d0
+udds/after_75_7_80/tau20 e2386014b1ef6509
+udds/after_75_7_80/tau300 de2fc00c43c908a8
+udds/after_75_7_80/tau20_soc0.70 def2717b8541c1c3
+udds/after_75_7_80/vector d1742ca5d56c8942
+udds/small_30_3_50/tau1 b41707af9ba82e7d
+udds/small_30_3_50/tau20 b57d248840b1b0cb
+udds/small_30_3_50/tau300 785aef0172517146
+udds/small_30_3_50/tau20_soc0.70 33b11c085887d500
+udds/small_30_3_50/vector 33f3e8a30b596488
+udds/big_120_20_120/tau1 01c2fcd59fc00be7
+udds/big_120_20_120/tau20 43d18e60f64e931b
+udds/big_120_20_120/tau300 bee6c392059f03b1
+udds/big_120_20_120/tau20_soc0.70 feb9503807e42c42
+udds/big_120_20_120/vector 940af367a7b38985
+hwfet/before_84_9_97/tau1 b0c438477772db6b
+hwfet/before_84_9_97/tau20 db85ae4b46b15638
+hwfet/before_84_9_97/tau300 5005a5dfd457ca0e
+hwfet/before_84_9_97/tau20_soc0.70 6338b72c0f0281db
+hwfet/before_84_9_97/vector 37064378558878c2
+hwfet/after_75_7_80/tau1 74236ba41052450c
+hwfet/after_75_7_80/tau20 1346b17a3c56a1af
+hwfet/after_75_7_80/tau300 063a1ca855388962
+hwfet/after_75_7_80/tau20_soc0.70 a27e9c2b117a26d2
+hwfet/after_75_7_80/vector 93855e59170c246b
+hwfet/small_30_3_50/tau1 9ff0f35810744572
+hwfet/small_30_3_50/tau20 0f8b510d34e1cc6b
+hwfet/small_30_3_50/tau300 a7038344facedc24
+hwfet/small_30_3_50/tau20_soc0.70 b693dce7e3fff88d
+hwfet/small_30_3_50/vector 0d64777e8662d581
+hwfet/big_120_20_120/tau1 80e30e32453a4a08
+hwfet/big_120_20_120/tau20 bd720e5408c34e33
+hwfet/big_120_20_120/tau300 fadc0ead5b29f1d6
+hwfet/big_120_20_120/tau20_soc0.70 b2ba878b478448be
+hwfet/big_120_20_120/vector 24e7b6fda0823930
+us06/before_84_9_97/tau1 a002bb2e9975e5a5
+us06/before_84_9_97/tau20 36e03c38dfc17243
+us06/before_84_9_97/tau300 86229a6e1d06aa32
+us06/before_84_9_97/tau20_soc0.70 60ab87f448e70f48
+us06/before_84_9_97/vector 87de3adb88f54d10
+us06/after_75_7_80/tau1 e1974117a9b475b5
+us06/after_75_7_80/tau20 0b23200de887d0dd
+us06/after_75_7_80/tau300 3599dd98d170bbf4
+us06/after_75_7_80/tau20_soc0.70 8dd0b83b4276c224
+us06/after_75_7_80/vector 258382903b49de48
+us06/small_30_3_50/tau1 f9135fe126fc69fe
+us06/small_30_3_50/tau20 f1ea909ad7ad395f
+us06/small_30_3_50/tau300 37e201cebd2d7046
+us06/small_30_3_50/tau20_soc0.70 7e816abdea45f15b
+us06/small_30_3_50/vector d4af23509c55f4d2
+us06/big_120_20_120/tau1 0037d40f1deba38f
+us06/big_120_20_120/tau20 a7b9f3c9124c7ab0
+us06/big_120_20_120/tau300 b31cffcd76e29f2b
+us06/big_120_20_120/tau20_soc0.70 3ed5971cb83f5416
+us06/big_120_20_120/vector da48e429e8ba0cec
+ftp75/before_84_9_97/tau1 b0bb66e970a8ec61
+ftp75/before_84_9_97/tau20 26f1bc7f4fde3ac3
+ftp75/before_84_9_97/tau300 f502b4e1388712ef
+ftp75/before_84_9_97/tau20_soc0.70 f8c4432b11336407
+ftp75/before_84_9_97/vector d7899e72e2af432d
+ftp75/after_75_7_80/tau1 02df35771860b2bc
+ftp75/after_75_7_80/tau20 d3db3e4c5bc59aa2
+ftp75/after_75_7_80/tau300 53b8f9cf31029da4
+ftp75/after_75_7_80/tau20_soc0.70 4e00a7079c6e44fe
+ftp75/after_75_7_80/vector 6389a56d7496e6ff
+ftp75/small_30_3_50/tau1 03dcd31e86dd7239
+ftp75/small_30_3_50/tau20 8259dfd17d5d2a6d
+ftp75/small_30_3_50/tau300 507fdfdea75190c8
+ftp75/small_30_3_50/tau20_soc0.70 46d6b1fc8294e98e
+ftp75/small_30_3_50/vector f9d5186d9a435df2
+ftp75/big_120_20_120/tau1 8bd2394d9250aab7
+ftp75/big_120_20_120/tau20 252fc293689f3d7b
+ftp75/big_120_20_120/tau300 8787449949accf52
+ftp75/big_120_20_120/tau20_soc0.70 8ff569dadcc70489
+ftp75/big_120_20_120/vector b7a503b2ef572e3d
+wltc3b/before_84_9_97/tau1 18bb12e052fff0e4
+wltc3b/before_84_9_97/tau20 57257075f436c5f5
+wltc3b/before_84_9_97/tau300 0121c64493a07fa2
+wltc3b/before_84_9_97/tau20_soc0.70 8423dcc870818d35
+wltc3b/before_84_9_97/vector 3b5f0ad75dde0b09
+wltc3b/after_75_7_80/tau1 e9d8a77602094608
+wltc3b/after_75_7_80/tau20 63b4116cca087db6
+wltc3b/after_75_7_80/tau300 d9f92c5e442dee3e
+wltc3b/after_75_7_80/tau20_soc0.70 1c870e6558746689
+wltc3b/after_75_7_80/vector 4877456f9c2b3db0
+wltc3b/small_30_3_50/tau1 57248bd6fb9e2cd1
+wltc3b/small_30_3_50/tau20 eb36db66be4cdab5
+wltc3b/small_30_3_50/tau300 8396fb54217b7177
+wltc3b/small_30_3_50/tau20_soc0.70 f0b2411c5e94f958
+wltc3b/small_30_3_50/vector 180701e9218e5391
+wltc3b/big_120_20_120/tau1 da7bf694ff3e6da7
+wltc3b/big_120_20_120/tau20 01b7e9f10a6b7f75
+wltc3b/big_120_20_120/tau300 1f20547b561873d0
+wltc3b/big_120_20_120/tau20_soc0.70 379af1dca592750b
+wltc3b/big_120_20_120/vector ce003a0482372c5d
+";
+
 const EXPECTED: &str = "\
 NEDC/before_84_9_97/tau1 c872c2acb2e58fae
 NEDC/before_84_9_97/tau20 46f5c6147ed1b1da
@@ -459,6 +649,17 @@ hilly_mixed_dt/em_ratio14/tau5_soc0.88 43cb1aa0729866a8
 #[test]
 fn results_are_bit_identical_to_the_recorded_ones() {
     let (table, modes) = run_cases();
+    assert_table(&table, modes, EXPECTED);
+}
+
+#[test]
+fn paper_results_are_bit_identical_to_the_recorded_ones() {
+    let (table, modes) = run_paper_cases();
+    assert_table(&table, modes, EXPECTED_PAPER);
+}
+
+/// Every mode occurs in the cases, then (on the recorded libm) the table is the recorded one.
+fn assert_table(table: &str, modes: [f64; 7], expected: &str) {
     for (mode, t) in Mode::ALL.iter().zip(modes) {
         assert!(
             t > 0.0,
@@ -482,11 +683,11 @@ fn results_are_bit_identical_to_the_recorded_ones() {
         return;
     }
     assert!(
-        table == EXPECTED,
+        table == expected,
         "results changed; new table:\n{table}\nchanged cases:\n{}",
         table
             .lines()
-            .zip(EXPECTED.lines().chain(std::iter::repeat("")))
+            .zip(expected.lines().chain(std::iter::repeat("")))
             .filter(|(a, b)| a != b)
             .map(|(a, _)| a)
             .collect::<Vec<_>>()
