@@ -28,7 +28,7 @@
 mod common;
 
 use hevco_sim::cycle::DriveCycle;
-use hevco_sim::ems::{EmsParams, Formulation, Mode, RuleParams, Tau};
+use hevco_sim::ems::{EmsParams, Formulation, Mode, RuleParams};
 use hevco_sim::maps::{default_engine_map, default_motor_map, engine_map_from_toml, motor_map_from_toml};
 use hevco_sim::sim::{simulate, SimOptions, SimResult};
 use hevco_sim::transmission::TransmissionParams;
@@ -187,17 +187,6 @@ fn run_cases() -> (String, [f64; 7]) {
 /// (load floor and cap, switch-off ratio, braking charge at speed, the charging hysteresis moved); the
 /// trace on the paper's before design. Returns the table and the time per mode over all cases.
 fn run_paper_cases() -> (String, [f64; 7]) {
-    let vector = RuleParams {
-        tau: Tau::from_s(1.0),
-        engine_on_fraction: 0.2,
-        engine_min_load_fraction: 0.365,
-        engine_max_load_fraction: 0.7,
-        charge_trigger_soc: 0.6,
-        charge_c_rate: 0.25,
-        engine_off_ratio: 0.7,
-        brake_charge_fraction: 0.2,
-        ..RuleParams::default()
-    };
     let ems_variants: Vec<(String, EmsParams)> = [1.0, 20.0, 300.0]
         .iter()
         .map(|tau| (format!("tau{tau}"), common::ems_paper(*tau)))
@@ -206,7 +195,7 @@ fn run_paper_cases() -> (String, [f64; 7]) {
                 "tau20_soc0.70".to_string(),
                 common::ems_paper(20.0).with_soc_initial(0.70),
             ),
-            ("vector".to_string(), EmsParams::from(vector)),
+            ("vector".to_string(), EmsParams::from(common::tuned_vector())),
         ])
         .collect();
     let traced = SimOptions {

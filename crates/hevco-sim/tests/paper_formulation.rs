@@ -7,24 +7,10 @@
 mod common;
 
 use hevco_sim::cycles::BUILTIN;
-use hevco_sim::ems::{EmsParams, Formulation, Mode, RuleParams, Tau};
+use hevco_sim::ems::{EmsParams, Formulation, Mode};
 use hevco_sim::sim::{simulate_demand, SimOptions, SimSummary};
 use hevco_sim::time_loop::C_RATE_SLACK;
 use hevco_sim::vehicle::{Design, WheelDemand};
-
-fn vector() -> EmsParams {
-    EmsParams::from(RuleParams {
-        tau: Tau::from_s(1.0),
-        engine_on_fraction: 0.2,
-        engine_min_load_fraction: 0.365,
-        engine_max_load_fraction: 0.7,
-        charge_trigger_soc: 0.6,
-        charge_c_rate: 0.25,
-        engine_off_ratio: 0.7,
-        brake_charge_fraction: 0.2,
-        ..RuleParams::default()
-    })
-}
 
 /// Every built-in cycle × named design × (the paper's rules at τ 20 s, a tuned vector, the paper's
 /// rules under `bms`): the demand, the summary and the lowest C-rate of the trace.
@@ -41,7 +27,7 @@ fn runs() -> Vec<(String, WheelDemand, EmsParams, SimSummary, f64)> {
             let demand = WheelDemand::new(&v.config.body, &cycle);
             for (ems_name, ems) in [
                 ("paper_tau20", common::ems_paper(20.0)),
-                ("paper_vector", vector()),
+                ("paper_vector", EmsParams::from(common::tuned_vector())),
                 ("bms_tau20", common::ems(20.0)),
             ] {
                 let r = simulate_demand(&v, &ems, &demand, &options).expect("valid run");

@@ -3,7 +3,7 @@
 #![allow(dead_code)]
 
 use hevco_sim::cycle::DriveCycle;
-use hevco_sim::ems::{EmsParams, Formulation, Tau};
+use hevco_sim::ems::{EmsParams, Formulation, RuleParams, Tau};
 use hevco_sim::maps::{default_engine_map, default_motor_map};
 use hevco_sim::vehicle::{DemandStep, Design, Vehicle, VehicleConfig, WheelDemand};
 
@@ -124,4 +124,20 @@ pub fn full_load_wheel_power_w(vehicle: &Vehicle, w_wheel: f64) -> f64 {
             }
         })
         .fold(0.0, f64::max)
+}
+
+/// A tuned control vector of the rules (the README optimum's shape: load floor and cap, switch-off
+/// ratio, braking charge at speed, the charging hysteresis moved).
+pub fn tuned_vector() -> RuleParams {
+    RuleParams {
+        tau: Tau::from_s(1.0),
+        engine_on_fraction: 0.2,
+        engine_min_load_fraction: 0.365,
+        engine_max_load_fraction: 0.7,
+        charge_trigger_soc: 0.6,
+        charge_c_rate: 0.25,
+        engine_off_ratio: 0.7,
+        brake_charge_fraction: 0.2,
+        ..RuleParams::default()
+    }
 }
