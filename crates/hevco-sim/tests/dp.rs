@@ -5,7 +5,9 @@
 //!   balance, and its fuel is at most that of the rules with their best charge-sustaining τ (a scan
 //!   of 40 log-spaced τ in [1, 1000] s).
 //! * The fuel converges as the SoC grid is refined (51 → 101 → 201 → 401 points).
-//! * A coarse grid (31 SoC × 11 control points) still gives feasible runs close to the fine ones.
+//! * A coarse grid (31 SoC × 11 control points) still gives feasible runs, never above the rules'
+//!   fuel, and within the fuel that one cell of its SoC grid is worth (at the engine's peak
+//!   efficiency) of the 201 × 51 solution.
 //! * The chosen engine powers replay bit for bit through `ControllerSpec::Prescribed`, and the result
 //!   does not depend on the number of threads.
 //!
@@ -151,11 +153,36 @@ fn coarse_grids_give_feasible_runs_close_to_the_fine_one() {
             let what = format!("{design:?} {} 31 × 11", cycle.name);
             assert_feasible(&coarse.result, &what);
             let (_, rule) = best_tau_rule(&vehicle, &demand);
-            // Not wildly penalised: its own prediction is a fuel figure, not a penalty.
+            let fine = dp(&vehicle, &demand, 201, 51);
+            // The tolerance the grid justifies: the fuel that one cell of the 31-point SoC grid
+            // (17.9 % / 30 of the pack) is worth at the engine's peak efficiency.
+            let map = vehicle.engine.map();
+            let e_pack_j = vehicle.pack.n_cells() as f64 * vehicle.pack.cell().nominal_energy_wh() * 3600.0;
+            let cell = (0.8895 - 0.7105) / 30.0;
+            let tol_g = cell * e_pack_j / (map.peak_efficiency() * map.fuel_lhv_j_per_g());
+            let (c, r, f) = (
+                coarse.result.summary.fuel_g,
+                rule.summary.fuel_g,
+                fine.result.summary.fuel_g,
+            );
+            println!(
+                "{what}: coarse {c:.2} g, fine {f:.2} g, rules {r:.2} g, one grid cell {tol_g:.2} g: \
+                 coarse − rules {:+.2} g, coarse − fine {:+.2} g",
+                c - r,
+                c - f
+            );
+            // A lower bound on any grid: at most the rules' fuel, its own prediction too (no margin).
+            assert!(c <= r, "{what}: DP {c} g > rules {r} g");
             assert!(
-                coarse.predicted_fuel_g < 1.1 * rule.summary.fuel_g,
-                "{what}: predicted {} g",
+                coarse.predicted_fuel_g <= r,
+                "{what}: predicted {} g > rules {r} g",
                 coarse.predicted_fuel_g
+            );
+            // And within one grid cell's worth of fuel of the 201 × 51 solution (measured: +1.3 … +8.8
+            // g, at most 0.66 of a cell).
+            assert!(
+                (c - f).abs() <= tol_g,
+                "{what}: coarse {c} g, fine {f} g, one cell {tol_g} g"
             );
         }
     }
