@@ -111,7 +111,33 @@ fn default_study_keeps_the_cost_optimum_and_cuts_its_fuel_and_beats_the_sequenti
     // With the paper's rules fixed at τ = 20 s no design of the box sustains charge: stage 1 ends on
     // the least-violating design, and tuning its control afterwards cannot repair its battery.
     assert!(!seq.feasible_found);
-    assert!(!seq.after.all_ok || seq.after.cost_eur >= r.after.cost_eur);
+    assert!(
+        !seq.after.all_ok,
+        "the sequential design breaks eq. 23 whatever its control"
+    );
+    // So the comparison is of the objective with its penalties: the derived penalty base (the
+    // box's cost range + 1 €) puts the infeasible sequential design above the feasible nested one
+    // by at least that base; and it is dearer and burns more even before its penalties (README:
+    // 15 929 € against 14 834 €, 2.999 against 2.839 L/100 km).
+    let s = study(Config::default(), DriveCycle::nedc());
+    assert!(
+        seq.after.objective >= r.after.objective + s.penalty_base_eur(),
+        "sequential {} €, nested {} €, base {} €",
+        seq.after.objective,
+        r.after.objective,
+        s.penalty_base_eur()
+    );
+    assert!(
+        seq.after.cost_eur > r.after.cost_eur,
+        "{} € ≤ {} €",
+        seq.after.cost_eur,
+        r.after.cost_eur
+    );
+    assert!(seq.after.fuel_l_per_100km > r.after.fuel_l_per_100km);
+    assert_eq!(
+        r.after.objective, r.after.cost_eur,
+        "the nested optimum pays no penalty"
+    );
 }
 
 #[test]
