@@ -1,7 +1,7 @@
 //! The test functions at points away from their optima, by hand, and in the dimensions the
 //! optimizer tests do not use (1-D and 2-D ellipsoid: found by cargo-mutants, issue 15).
 
-use acor::test_functions::{ellipsoid, goldstein_price, rosenbrock, sphere};
+use acor::test_functions::{ellipsoid, goldstein_price, linear, on_face, rosenbrock, sphere};
 
 #[test]
 fn ellipsoid_in_one_two_and_three_dimensions() {
@@ -23,4 +23,17 @@ fn sphere_rosenbrock_and_goldstein_price_by_hand() {
     assert_eq!(rosenbrock(&[0.0, 1.0, 1.0]), 100.0 + 1.0 + 0.0);
     // At the origin: a = 1 + 1·19 = 20, b = 30 + 0 = 30.
     assert_eq!(goldstein_price(&[0.0, 0.0]), 600.0);
+}
+
+#[test]
+fn linear_and_on_face_by_hand() {
+    // Σ x_i; f* = −3 D at the lower corner of [−3, 7]^D.
+    assert_eq!(linear(&[1.0, 2.0, -3.5]), -0.5);
+    assert_eq!(linear(&[-3.0; 4]), -12.0);
+    assert_eq!(linear(&[]), 0.0);
+    // x₁ + Σ_{i≥2} x_i²: f* = −3 at (−3, 0, …).
+    assert_eq!(on_face(&[-3.0, 0.0, 0.0]), -3.0);
+    assert_eq!(on_face(&[2.0, -1.0, 3.0]), 2.0 + 1.0 + 9.0);
+    assert_eq!(on_face(&[5.0]), 5.0);
+    assert_eq!(on_face(&[]), 0.0);
 }

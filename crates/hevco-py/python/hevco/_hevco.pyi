@@ -116,6 +116,9 @@ class Evaluation:
     def feasible(self) -> bool: ...
     @property
     def inner_evaluations(self) -> int: ...
+    @property
+    def cached(self) -> bool:
+        """True when the sizes were answered from the study's history (no inner search)."""
     def to_dict(self) -> dict[str, Any]:
         """The entry of ``result["history"]``."""
     @staticmethod

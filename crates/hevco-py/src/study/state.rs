@@ -181,6 +181,12 @@ impl Evaluation {
         self.inner.inner_evaluations
     }
 
+    /// True when the sizes were answered from the study's history (no inner search of its own).
+    #[getter]
+    fn cached(&self) -> bool {
+        self.inner.cached
+    }
+
     /// The evaluation as a dict (the keys of `result["history"]` entries).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let e = &self.inner;
