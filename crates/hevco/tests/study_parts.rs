@@ -1,0 +1,107 @@
+//! Parts of the study by their specification, each with hand-worked numbers (issue 23, the survivors of
+//! the first mutation sample of the crate, `tests/README.md`): the safety margins tighten each limit by
+//! its own margin; the 48 V pack check multiplies cells by their voltage; a test phase's charge
+//! correction is `m + ΔE_batt / (η·LHV)`; a study's improvement is `(before − after) / before` in %.
+
+use std::ops::ControlFlow;
+
+use hevco::config::{check_pack_cells, Config, SafetyMargins};
+use hevco::procedure::phases;
+use hevco::study::Study;
+use hevco_sim::cycle::DriveCycle;
+use hevco_sim::ems::EmsParams;
+use hevco_sim::maps::{default_engine_map, default_motor_map};
+use hevco_sim::results::{mean_engine_efficiency, ConstraintLimits};
+use hevco_sim::sim::{simulate, SimOptions};
+use hevco_sim::vehicle::{Design, Vehicle, VehicleConfig};
+
+#[test]
+fn safety_margins_tighten_each_limit_by_its_own_margin() {
+    let limits = ConstraintLimits::default();
+    let m = SafetyMargins {
+        charge_sustaining_pct: 0.1,
+        soc_window_pct: 1.0,
+        c_rate: 0.2,
+    };
+    let t = m.apply(&limits);
+    assert!((t.charge_sustaining_eps - (limits.charge_sustaining_eps - 0.001)).abs() < 1e-15);
+    assert!((t.soc_window_eps - (limits.soc_window_eps - 0.01)).abs() < 1e-15);
+    assert!((t.c_rate_min - (limits.c_rate_min + 0.2)).abs() < 1e-15);
+    assert_eq!(t.unmet_tolerance_w, limits.unmet_tolerance_w);
+    // No margins: the limits as they were.
+    assert_eq!(SafetyMargins::default().apply(&limits), limits);
+}
+
+#[test]
+fn a_pack_below_48_v_is_refused_by_its_cells_times_their_voltage() {
+    // 13 cells × 3.6 V = 46.8 V < 48 V: refused, naming 14 cells; 14 × 3.6 = 50.4 V: accepted.
+    let err = check_pack_cells("batt_kwh", 0.65, 13, 3.6, 0.05).expect_err("46.8 V");
+    let text = err.to_string();
+    assert!(text.contains("46.8 V") && text.contains("14 cells"), "{text}");
+    assert!(check_pack_cells("batt_kwh", 0.7, 14, 3.6, 0.05).is_ok());
+    assert!(
+        check_pack_cells("batt_kwh", 0.7, 1, 48.0, 0.7).is_ok(),
+        "one 48 V cell"
+    );
+}
+
+#[test]
+fn a_phase_is_corrected_by_its_net_battery_energy_at_the_mean_engine_efficiency() {
+    let map = default_engine_map();
+    let v = Vehicle::new(
+        &VehicleConfig::default(),
+        map.clone(),
+        default_motor_map(),
+        Design::PAPER_BEFORE,
+    )
+    .unwrap();
+    let options = SimOptions {
+        record_trace: true,
+        ..Default::default()
+    };
+    let r = simulate(&v, &EmsParams::default(), &DriveCycle::nedc(), &options).unwrap();
+    let lhv = map.fuel_lhv_j_per_g();
+    let eta = mean_engine_efficiency(&r.summary.energy_kwh).expect("the engine ran");
+    let ph = phases(&r, &[780.0, 1180.0], lhv, 0.3).expect("traced");
+    assert_eq!(ph.len(), 2);
+    let mut net = 0.0;
+    for p in &ph {
+        assert!(p.battery_net_kwh.abs() > 1e-4, "{p:?}");
+        let want = p.fuel_g + p.battery_net_kwh * 3.6e6 / (eta * lhv);
+        assert!(
+            (p.fuel_g_corrected - want).abs() < 1e-9 * want.abs().max(1.0),
+            "{p:?}, expected {want}"
+        );
+        net += p.battery_net_kwh;
+    }
+    // The phases split the run: their fuel adds up to the run's.
+    let fuel: f64 = ph.iter().map(|p| p.fuel_g).sum();
+    assert!((fuel - r.summary.fuel_g).abs() < 1e-9 * r.summary.fuel_g);
+    assert!(net.is_finite());
+}
+
+#[test]
+fn a_studys_improvement_is_the_change_from_before_to_after_in_percent() {
+    let mut config = Config::default();
+    config.outer.max_evaluations = 12;
+    config.outer.archive_size = 6;
+    config.outer.n_ants = 2;
+    config.inner.max_evaluations = 8;
+    config.inner.archive_size = 4;
+    config.inner.n_ants = 2;
+    config.sequential_baseline = false;
+    config.dp_reference = hevco::config::DpReferenceConfig::off();
+    let s = Study::new(
+        config,
+        default_engine_map(),
+        default_motor_map(),
+        DriveCycle::nedc(),
+    )
+    .unwrap();
+    let r = s.run(|_| ControlFlow::Continue(())).unwrap();
+    let (b, a) = (r.before.cost_eur, r.after.cost_eur);
+    assert!(b > 0.0 && a != b);
+    assert!((r.improvement_pct.cost - (b - a) / b * 100.0).abs() < 1e-9);
+    let (b, a) = (r.before.fuel_l_per_100km, r.after.fuel_l_per_100km);
+    assert!((r.improvement_pct.fuel - (b - a) / b * 100.0).abs() < 1e-9);
+}
