@@ -37,7 +37,11 @@ fn a_pack_below_48_v_is_refused_by_its_cells_times_their_voltage() {
     // 13 cells × 3.6 V = 46.8 V < 48 V: refused, naming 14 cells; 14 × 3.6 = 50.4 V: accepted.
     let err = check_pack_cells("batt_kwh", 0.65, 13, 3.6, 0.05).expect_err("46.8 V");
     let text = err.to_string();
-    assert!(text.contains("46.8 V") && text.contains("14 cells"), "{text}");
+    // The least pack named: 14 cells of 0.05 kWh.
+    assert!(
+        text.contains("46.8 V") && text.contains("14 cells") && text.contains("batt_kwh ≥ 0.700"),
+        "{text}"
+    );
     assert!(check_pack_cells("batt_kwh", 0.7, 14, 3.6, 0.05).is_ok());
     assert!(
         check_pack_cells("batt_kwh", 0.7, 1, 48.0, 0.7).is_ok(),
