@@ -1,7 +1,9 @@
 //! The test functions at points away from their optima, by hand, and in the dimensions the
 //! optimizer tests do not use (1-D and 2-D ellipsoid: found by cargo-mutants, issue 15).
 
-use acor::test_functions::{ellipsoid, goldstein_price, linear, on_face, rosenbrock, sphere};
+use acor::test_functions::{
+    ellipsoid, goldstein_price, linear, on_face, rosenbrock, sphere, success_threshold, trials,
+};
 
 #[test]
 fn ellipsoid_in_one_two_and_three_dimensions() {
@@ -36,4 +38,38 @@ fn linear_and_on_face_by_hand() {
     assert_eq!(on_face(&[2.0, -1.0, 3.0]), 2.0 + 1.0 + 9.0);
     assert_eq!(on_face(&[5.0]), 5.0);
     assert_eq!(on_face(&[]), 0.0);
+}
+
+/// `trials`' median of an even number of successful runs is the mean of the two middle ones, each
+/// run's evaluations recomputed here with the same parameters and seeds.
+#[test]
+fn the_median_of_an_even_number_of_runs_is_the_mean_of_the_middle_two() {
+    let bounds = [(-5.0, 5.0); 2];
+    let params = acor::Params {
+        archive_size: 10,
+        n_ants: 2,
+        max_evaluations: 2_000,
+        ..acor::Params::default()
+    };
+    let t = trials(sphere, &bounds, 0.0, &params, 0..4);
+    assert_eq!((t.runs, t.successes), (4, 4), "{t:?}");
+    let mut evals: Vec<usize> = (0..4)
+        .map(|seed| {
+            let p = acor::Params {
+                target_cost: Some(success_threshold(0.0)),
+                ..params.clone()
+            };
+            acor::minimize(sphere, &bounds, &p, seed).evaluations
+        })
+        .collect();
+    evals.sort_unstable();
+    assert_ne!(
+        evals[1], evals[3],
+        "the test needs distinct middle and top runs: {evals:?}"
+    );
+    assert_eq!(
+        t.median_evaluations,
+        (evals[1] + evals[2]) as f64 / 2.0,
+        "{evals:?}"
+    );
 }
