@@ -9,6 +9,11 @@
 #   scripts/mutants.sh hevco-sim -- --shard 0/50 --sharding round-robin
 #   scripts/mutants.sh acor
 #
+# Measured (issue 23, 2 cores shared with three other engineers' builds): a shard of 1/50 of acor (12–13
+# mutants) 139–205 s; hevco 1/100 (21 mutants) 1 257 s, 25–125 s a mutant; hevco-sim 1/200 (14 mutants)
+# 1 275 s, 64–103 s a mutant (95–112 s under heavier load). The first run of a target directory also
+# pays for the dependencies (baseline 164–450 s).
+#
 # Speed: the mutants build with the `mutants` profile (Cargo.toml: incremental, opt-level 1), in their
 # own target directory ($MUTANTS_TARGET_DIR, default /tmp/hevco-mutants-target, reused between runs, so
 # only the first mutant pays for the dependencies), copied under $MUTANTS_SCRATCH_DIR (default
@@ -24,7 +29,7 @@
 set -euo pipefail
 
 if [[ $# -lt 1 || $1 == -h || $1 == --help ]]; then
-    sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,28p' "$0" | sed 's/^# \{0,1\}//'
     exit 2
 fi
 if ! cargo mutants --version >/dev/null 2>&1; then
@@ -53,7 +58,7 @@ done
 
 # The fast test targets of each package (seconds each in the mutants profile).
 case $package in
-    hevco-sim) default_tests="--lib --test exact_results --test dp_exhaustive --test physics --test control_units --test time_loop_books --test battery_params" ;;
+    hevco-sim) default_tests="--lib --test exact_results --test dp_exhaustive --test physics --test control_units --test time_loop_books --test battery_params --test rule_policy --test paper_formulation --test strategy_parts" ;;
     acor) default_tests="--lib --tests" ;;
     hevco) default_tests="--lib --test plots --test numerical_safety --test fuel_objective --test dp_reference --test control_codesign --test objective_formulas --test study_parts" ;;
     *) default_tests="--lib --tests" ;;
