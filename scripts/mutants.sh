@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Mutation testing of one crate, or of some of its files, with cargo-mutants: a developer's command,
-# too slow for CI on 2 cores (each mutant is a rebuild and a test run; hevco-sim has about 2 200
-# mutants, acor about 500).
+# too slow for CI on 2 cores (each mutant is a rebuild and a test run; `cargo mutants --list` counted
+# 2 807 mutants in hevco-sim, 2 107 in hevco, 628 in acor in issue 23).
 #
 #   scripts/mutants.sh <package> [<file>...] [-- <more cargo-mutants options>]
 #
