@@ -203,7 +203,7 @@ fn paper_charging_follows_the_soc_hysteresis_from_trigger_to_target() {
     let p_chg = c_rate * e_pack_wh;
     let dem = 0.05 * rated; // below P_on: only the charging request starts the engine
     let soc0 = 0.7445;
-    let r = run(&v, &ems(rules, soc0), &vec![(CRUISE, dem); 12]);
+    let r = run(&v, &ems(rules, soc0), &[(CRUISE, dem); 12]);
     let mut charging = false;
     let mut soc_before = soc0;
     let (mut held, mut cleared) = (0, 0);
