@@ -1,13 +1,18 @@
 #!/usr/bin/env bash
 # Mutation testing of one crate, or of some of its files, with cargo-mutants: a developer's command,
-# too slow for CI on 2 cores (each mutant is a rebuild and a test run; hevco-sim has about 2 200
-# mutants, acor about 500).
+# too slow for CI on 2 cores (each mutant is a rebuild and a test run; `cargo mutants --list` counted
+# 2 807 mutants in hevco-sim, 2 107 in hevco, 628 in acor in issue 23).
 #
 #   scripts/mutants.sh <package> [<file>...] [-- <more cargo-mutants options>]
 #
 #   scripts/mutants.sh hevco-sim crates/hevco-sim/src/engine.rs     # one file
 #   scripts/mutants.sh hevco-sim -- --shard 0/50 --sharding round-robin
 #   scripts/mutants.sh acor
+#
+# Measured (issue 23, 2 cores shared with three other engineers' builds): a shard of 1/50 of acor (12–13
+# mutants) 139–205 s; hevco 1/100 (21 mutants) 1 257 s, 25–125 s a mutant; hevco-sim 1/200 (14 mutants)
+# 1 275 s, 64–103 s a mutant (95–112 s under heavier load). The first run of a target directory also
+# pays for the dependencies (baseline 164–450 s).
 #
 # Speed: the mutants build with the `mutants` profile (Cargo.toml: incremental, opt-level 1), in their
 # own target directory ($MUTANTS_TARGET_DIR, default /tmp/hevco-mutants-target, reused between runs, so
@@ -24,7 +29,7 @@
 set -euo pipefail
 
 if [[ $# -lt 1 || $1 == -h || $1 == --help ]]; then
-    sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,28p' "$0" | sed 's/^# \{0,1\}//'
     exit 2
 fi
 if ! cargo mutants --version >/dev/null 2>&1; then
@@ -53,8 +58,9 @@ done
 
 # The fast test targets of each package (seconds each in the mutants profile).
 case $package in
-    hevco-sim) default_tests="--lib --test exact_results --test dp_exhaustive --test physics --test control_units --test time_loop_books --test battery_params" ;;
+    hevco-sim) default_tests="--lib --test exact_results --test dp_exhaustive --test physics --test control_units --test time_loop_books --test battery_params --test rule_policy --test paper_formulation --test strategy_parts" ;;
     acor) default_tests="--lib --tests" ;;
+    hevco) default_tests="--lib --test plots --test numerical_safety --test fuel_objective --test dp_reference --test control_codesign --test objective_formulas --test study_parts" ;;
     *) default_tests="--lib --tests" ;;
 esac
 read -r -a test_args <<<"${MUTANTS_TEST_ARGS:-$default_tests}"

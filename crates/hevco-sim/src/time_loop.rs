@@ -57,6 +57,14 @@ pub(crate) fn run_loop<P: Controller>(
     demand: &WheelDemand,
     options: &SimOptions,
 ) -> Result<SimResult, SimError> {
+    // `WheelDemand`'s fields are public: a demand built by hand must still pair each step with its time.
+    if demand.time_s.len() != demand.steps.len() {
+        return Err(SimError::invalid(
+            format!("wheel demand of cycle {:?}, time_s", demand.cycle_name),
+            format!("{} times for {} steps", demand.time_s.len(), demand.steps.len()),
+            "one time per step (WheelDemand::new builds them so)",
+        ));
+    }
     // One loop per case, so that the loop without a trace stores nothing to the heap, and the
     // paper's layout runs without the P2 shift schedule in its loop (measured: examples/loop_count.rs).
     let p2 = vehicle.config.powertrain.layout == Layout::P2;
@@ -459,10 +467,15 @@ fn summary(
             value: excursion,
             violation: (excursion - limits.soc_window_eps).max(0.0),
         },
-        c_rate: ConstraintCheck {
-            ok: c_lo >= limits.c_rate_min - 1e-9,
-            value: c_lo,
-            violation: (limits.c_rate_min - c_lo).max(0.0),
+        c_rate: {
+            // Eq. 23 with C_RATE_SLACK for the rounding of a pack clamped at the limit (`bms`); the
+            // violation is counted from the limit, and is nonzero exactly when the check fails.
+            let ok = c_lo >= limits.c_rate_min - C_RATE_SLACK;
+            ConstraintCheck {
+                ok,
+                value: c_lo,
+                violation: if ok { 0.0 } else { limits.c_rate_min - c_lo },
+            }
         },
         power_demand_met: PowerDemandCheck {
             ok: unmet_steps == 0,
@@ -513,6 +526,10 @@ fn summary(
         fuel_l_per_100km_corrected: per_100km(fuel_g_corrected),
     }
 }
+
+/// How far below eq. 23's limit (1/h) the lowest C-rate may round and still meet it: a pack clamped at
+/// the limit (`bms`) lands within a few ulps of it.
+pub const C_RATE_SLACK: f64 = 1e-9;
 
 fn check(value: f64, limit: f64) -> ConstraintCheck {
     ConstraintCheck {
