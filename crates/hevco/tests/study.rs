@@ -22,18 +22,18 @@ fn run(config: Config) -> StudyResult {
 }
 
 #[test]
-fn default_study_finds_a_feasible_optimum_44_percent_cheaper() {
+fn default_study_finds_a_feasible_optimum_51_percent_cheaper() {
     let r = run(Config::default());
     assert!(r.after.all_ok, "{:?}", r.after.constraints);
     assert!(
         !r.before.all_ok,
         "the paper's before design breaks a constraint in the paper and here"
     );
-    // README (headline table): 26 521 → 14 834 €, −44.1 %.
+    // README (headline table): 31 157 → 15 361 €, −50.7 % (the DC-DC converter sized to the motor).
     let saving_pct = 100.0 * (1.0 - r.after.cost_eur / r.before.cost_eur);
     assert!(
-        (saving_pct - 44.1).abs() < 0.05,
-        "{} vs {} €: −{saving_pct:.2} %, the README says −44.1 %",
+        (saving_pct - 50.7).abs() < 0.05,
+        "{} vs {} €: −{saving_pct:.2} %, the README says −50.7 %",
         r.after.cost_eur,
         r.before.cost_eur
     );
