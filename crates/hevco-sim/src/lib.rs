@@ -14,12 +14,18 @@
 //! [`dp`] (the fuel lower bound of a design); [`sim::run_controller`] picks one from a
 //! [`control::StrategyConfig`].
 //!
+//! **A controller of your own**, in a crate of its own: implement [`step::Controller`] (read the
+//! step through [`step::StepContext`]'s methods, return the [`step::Split`] that
+//! [`step::StepContext::split_for_engine_power`] makes) and run it with [`sim::simulate_controller`],
+//! through the same time loop, books and constraints as the built-in controllers
+//! (`examples/thermostat/` of this crate; what is public and why no more: [`step`]).
+//!
 //! ## Layout (along the power flow; modules import only from the floors above them in this list)
 //! 1. components: [`error`], [`table`], [`cycle`], [`cycles`] (the built-in standard cycles),
 //!    [`vehicle`], [`transmission`], [`engine`], [`motor`], [`maps`], [`battery`], [`cost`],
 //!    [`performance`]; the rule parameters and modes [`ems`];
 //! 2. the powertrain kernel [`powertrain`] (fixed parameters, engine and motor operating points) and
-//!    the step a controller sees, [`step`] (limits, split, the `Controller` trait);
+//!    the step a controller sees, [`step`] (limits, split, the public `Controller` trait);
 //! 3. the result types [`results`] and the time loop [`time_loop`];
 //! 4. the controllers [`control`]: rules, ECMS ([`ecms`]), DP ([`dp`]), prescribed powers;
 //! 5. the entry points [`sim`].

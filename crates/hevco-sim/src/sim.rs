@@ -1,6 +1,7 @@
 //! Running a vehicle over a cycle: [`simulate`] (the rules over a [`DriveCycle`]),
 //! [`simulate_demand`] (the rules over a precomputed [`WheelDemand`]), [`simulate_with`] (any
-//! [`ControllerSpec`]) and [`run_controller`] (a [`StrategyConfig`]). The time loop itself is
+//! [`ControllerSpec`]), [`run_controller`] (a [`StrategyConfig`]) and [`simulate_controller`] (a
+//! [`Controller`] of the caller's own, e.g. from another crate). The time loop itself is
 //! [`crate::time_loop`]; the result types are [`crate::results`], re-exported here.
 //!
 //! An optimizer that evaluates many designs on the same body and cycle computes the [`WheelDemand`]
@@ -11,6 +12,7 @@ use crate::control::{run_rules, ControllerRun, StrategyConfig};
 use crate::cycle::DriveCycle;
 use crate::ems::EmsParams;
 use crate::error::SimError;
+use crate::step::Controller;
 use crate::time_loop::{run_loop, RunSetting};
 use crate::vehicle::{Vehicle, WheelDemand};
 
@@ -158,4 +160,41 @@ pub fn run_controller(
     options: &SimOptions,
 ) -> Result<ControllerRun, SimError> {
     strategy.run(vehicle, ems, demand, options)
+}
+
+/// Runs `vehicle` over `demand` under the caller's own `controller` (any [`Controller`], also one
+/// written outside this crate), through the time loop of the built-in controllers: monomorphised for
+/// `C`, allocation-free per step, with the same energy books, constraints of eq. 21–23 and trace.
+/// `ems` gives SoC₀, the SoC window the run is judged against and the plant's
+/// [`crate::ems::Formulation`] (the pack's charging clamp under `bms`); its rule tuning is not used,
+/// the controller holds its own. The controller's state carries over from any earlier run: build a
+/// fresh one per run.
+///
+/// ```
+/// use hevco_sim::{cycle::DriveCycle, ems::EmsParams, sim::*, step::*, vehicle::*};
+/// /// Electric whenever the motor and pack can drive alone, else the engine makes up the rest.
+/// struct ElectricFirst;
+/// impl Controller for ElectricFirst {
+///     fn decide(&mut self, ctx: &mut StepContext<'_, '_>) -> Split {
+///         let shortfall_w = ctx.pwr_demand_w() - ctx.pwr_em_max_w();
+///         ctx.split_for_engine_power(shortfall_w.max(0.0))
+///     }
+/// }
+/// let v = Vehicle::new(&VehicleConfig::default(), hevco_sim::maps::default_engine_map(),
+///     hevco_sim::maps::default_motor_map(), Design::PAPER_BEFORE).unwrap();
+/// let demand = WheelDemand::new(&v.config.body, &DriveCycle::nedc());
+/// let r = simulate_controller(&v, &EmsParams::default(), &mut ElectricFirst, &demand,
+///     &SimOptions::default()).unwrap();
+/// assert!(r.summary.energy_kwh.balance_residual.abs() < 1e-6);
+/// assert!(r.summary.soc_final < r.summary.soc_initial);
+/// ```
+pub fn simulate_controller<C: Controller>(
+    vehicle: &Vehicle,
+    ems: &EmsParams,
+    controller: &mut C,
+    demand: &WheelDemand,
+    options: &SimOptions,
+) -> Result<SimResult, SimError> {
+    ems.validate()?;
+    run_loop(vehicle, controller, RunSetting::of(ems), demand, options)
 }

@@ -2,7 +2,30 @@
 //! limits of the engine, motor and pack, each computed only when asked for), the [`Split`] a
 //! controller returns, and the [`Controller`] trait that the time loop ([`crate::time_loop`]) is
 //! generic over. [`StepContext::split_for_engine_power`] is the shared split for a requested engine
-//! power (ECMS, DP, prescribed powers).
+//! power (ECMS, DP, prescribed powers, and any controller written outside this crate).
+//!
+//! ## The public surface (a controller of your own)
+//!
+//! A crate outside hevco-sim adds a controller by implementing [`Controller`] and running it with
+//! [`crate::sim::simulate_controller`], which drives it through the same monomorphised time loop as
+//! the built-in controllers (energy books, constraints, trace). What is public, and why no more:
+//!
+//! - [`StepContext`]'s *methods*: the step ([`StepContext::step_index`], [`StepContext::dt_s`],
+//!   [`StepContext::pwr_demand_w`], the speeds), the pack's SoC at the start of the step, whether the
+//!   engine ran at the end of the last one, and the exact wheel-side limits of the engine
+//!   ([`StepContext::pwr_ice_max_w`]) and of the motor with the pack behind it
+//!   ([`StepContext::pwr_em_max_w`], [`StepContext::pwr_em_min_w`]). Its *fields* stay `pub(crate)`:
+//!   they are the loop's caches (axis cells, the cell's EMF and resistance, per-gear tables filled on
+//!   demand) whose layout the loop's instruction count was tuned on, and which change with it.
+//! - [`Split`] is opaque: a controller gets one only from [`StepContext::split_for_engine_power`],
+//!   which keeps the engine and the motor within their limits and the step's power balance exact
+//!   (`P_ice + P_em − P_friction + P_unmet = P_demand`), so that a controller written elsewhere cannot
+//!   make the energy books of the run disagree or drive a component past its map. Its getters read it.
+//! - [`Controller`]: `decide`, and the speed hint [`Controller::EAGER_CELL_LIMITS`] (no effect on the
+//!   results, see there).
+//!
+//! The faster comparisons the built-in rules use (`em_max_w` and friends: ±∞ when a limit provably
+//! cannot bind) stay `pub(crate)`: their contract is tied to the rules' comparisons.
 
 use crate::ems::Mode;
 use crate::powertrain::{output_power_fast_w, EngineAvailability, Powertrain};
@@ -41,9 +64,13 @@ pub(crate) fn max_slow(a: f64, b: f64) -> f64 {
     a.max(b)
 }
 
-/// Power split of one step, wheel side, W.
+/// Power split of one step, wheel side, W: what [`Controller::decide`] returns.
+///
+/// Opaque outside the crate: a controller gets one from [`StepContext::split_for_engine_power`] (see
+/// the module's notes), and reads it with the getters below. Within a split
+/// `pwr_ice_w + pwr_em_w − pwr_friction_w + pwr_unmet_w` is the step's demand.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Split {
+pub struct Split {
     pub(crate) pwr_ice_w: f64,
     pub(crate) pwr_em_w: f64,
     pub(crate) pwr_fric_w: f64,
@@ -51,9 +78,39 @@ pub(crate) struct Split {
     pub(crate) mode: Mode,
 }
 
+impl Split {
+    /// The engine's power at the wheel, W (≥ 0).
+    pub fn pwr_ice_w(&self) -> f64 {
+        self.pwr_ice_w
+    }
+
+    /// The motor's power at the wheel, W (positive motoring, negative generating).
+    pub fn pwr_em_w(&self) -> f64 {
+        self.pwr_em_w
+    }
+
+    /// The friction brakes' power, W (≥ 0: what they dissipate).
+    pub fn pwr_friction_w(&self) -> f64 {
+        self.pwr_fric_w
+    }
+
+    /// The traction demand that engine and motor together could not deliver, W (≥ 0).
+    pub fn pwr_unmet_w(&self) -> f64 {
+        self.pwr_unmet_w
+    }
+
+    /// The step's operating mode.
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+}
+
 /// What a controller sees at one step: the demand, the pack state, and the exact limits of the
 /// engine, motor and pack (each computed only when asked for).
-pub(crate) struct StepContext<'s, 'a> {
+///
+/// Outside the crate it is read through its methods (the fields are the loop's caches, see the
+/// module's notes).
+pub struct StepContext<'s, 'a> {
     pub(crate) pt: &'s Powertrain<'a>,
     /// Step index.
     pub(crate) step_idx: usize,
@@ -80,6 +137,84 @@ pub(crate) struct StepContext<'s, 'a> {
 }
 
 impl StepContext<'_, '_> {
+    /// The index of the step in the demand (0 for the first).
+    #[inline(always)]
+    pub fn step_index(&self) -> usize {
+        self.step_idx
+    }
+
+    /// The step's length, s.
+    #[inline(always)]
+    pub fn dt_s(&self) -> f64 {
+        self.step.dt_s
+    }
+
+    /// The power the wheels demand over the step, W (negative = braking).
+    #[inline(always)]
+    pub fn pwr_demand_w(&self) -> f64 {
+        self.step.pwr_wheel_w
+    }
+
+    /// The vehicle's speed at the end of the step, m/s.
+    #[inline(always)]
+    pub fn speed_mps(&self) -> f64 {
+        self.step.speed_mps
+    }
+
+    /// The vehicle's mean speed over the step, m/s.
+    #[inline(always)]
+    pub fn speed_mean_mps(&self) -> f64 {
+        self.step.speed_mean_mps
+    }
+
+    /// The wheels' speed at the step's mean speed, rad/s (≤ 0: the vehicle stands).
+    #[inline(always)]
+    pub fn spd_wheel_rad_s(&self) -> f64 {
+        self.step.spd_wheel_rad_s
+    }
+
+    /// The motor's shaft speed over the step, rad/s (by the powertrain's layout).
+    #[inline(always)]
+    pub fn spd_em_rad_s(&self) -> f64 {
+        self.w_em
+    }
+
+    /// The pack's state of charge at the start of the step (fraction 0–1).
+    #[inline(always)]
+    pub fn soc(&self) -> f64 {
+        self.st.soc
+    }
+
+    /// Whether the engine ran at the end of the previous step (false before the first): the loop
+    /// counts a start when a split gives engine power after a step without.
+    #[inline(always)]
+    pub fn engine_on(&self) -> bool {
+        self.engine_on
+    }
+
+    /// The engine's largest power at the wheel at this step's speed, over the gears it may use, W
+    /// (0 when the vehicle stands).
+    #[inline]
+    pub fn pwr_ice_max_w(&mut self) -> f64 {
+        self.avail.max_power_w()
+    }
+
+    /// The motor's largest motoring power at the wheel, W (≥ 0): the least of its torque limit and
+    /// what the pack can deliver now through the DC-DC converter and the inverter (auxiliaries
+    /// served first), at the map's efficiency.
+    #[inline]
+    pub fn pwr_em_max_w(&self) -> f64 {
+        self.em_max_with(None)
+    }
+
+    /// The motor's largest generating power at the wheel, W (≤ 0): the least in magnitude of its
+    /// generating torque limit and what the pack can take now (its voltage limit, and under the
+    /// `bms` formulation its charging C-rate limit).
+    #[inline]
+    pub fn pwr_em_min_w(&self) -> f64 {
+        self.em_min_with(None)
+    }
+
     /// The cell's largest discharge power in the present state, W.
     #[inline(always)]
     pub(crate) fn cell_pwr_max_w(&self) -> f64 {
@@ -196,8 +331,13 @@ impl StepContext<'_, '_> {
     /// the pack's limits; when the motor cannot take its share the engine takes over (traction) or
     /// gives less (charging); in braking the engine may only charge what the motor can absorb with
     /// the braking power, and the friction brakes take the rest. Unmet traction is recorded.
+    ///
+    /// This is how a controller outside the crate makes its [`Split`]: `0.0` drives electrically
+    /// (regenerates when braking); a request above zero while braking charges the pack from the
+    /// engine by what the motor can absorb beside the braking power. A split without engine power
+    /// leaves the engine off.
     #[inline]
-    pub(crate) fn split_for_engine_power(&mut self, pwr_ice_req_w: f64) -> Split {
+    pub fn split_for_engine_power(&mut self, pwr_ice_req_w: f64) -> Split {
         let pwr_dem_w = self.step.pwr_wheel_w;
         let (mut pwr_ice_w, mut pwr_em_w, mut pwr_fric_w, mut pwr_unmet_w) = (0.0, 0.0, 0.0, 0.0);
         let mode;
@@ -251,13 +391,21 @@ impl StepContext<'_, '_> {
     }
 }
 
-/// A controller's per-step decision, called by the time loop ([`crate::time_loop::run_loop`] is generic over it, so
-/// each controller gets its own monomorphised loop without dynamic dispatch).
-pub(crate) trait Controller {
-    /// True when the policy reads [`StepContext::cell_lim`] directly (the limits are then computed
-    /// before every step); the rules ask for each side only when a comparison needs it.
+/// A controller's per-step decision, called by the time loop ([`crate::time_loop`] is generic over
+/// it, so each controller gets its own monomorphised loop without dynamic dispatch). The built-in
+/// controllers implement it in [`crate::control`]; a crate of its own runs one with
+/// [`crate::sim::simulate_controller`] (an example: `crates/hevco-sim/examples/thermostat/`).
+///
+/// `decide` is called once per step, in order, from the first; the controller keeps whatever state
+/// it needs in `self` (a filter, a hysteresis), and should not allocate (the loop allocates nothing
+/// per step).
+pub trait Controller {
+    /// A speed hint, with no effect on the results (the same bits either way): true computes the
+    /// pack's power limits before every step, worth it when `decide` needs them at nearly every step;
+    /// false computes each side only when [`StepContext::pwr_em_max_w`],
+    /// [`StepContext::pwr_em_min_w`] or [`StepContext::split_for_engine_power`] asks for it.
     const EAGER_CELL_LIMITS: bool = true;
 
-    /// The split of step `ctx.step_idx`.
+    /// The split of step [`StepContext::step_index`].
     fn decide(&mut self, ctx: &mut StepContext<'_, '_>) -> Split;
 }
