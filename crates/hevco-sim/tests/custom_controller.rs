@@ -71,7 +71,11 @@ fn hand_checked_steps_follow_the_rule() {
     assert!(pwr_dem_w < -3e3, "{pwr_dem_w}");
     assert_eq!(trace.pwr_ice_w[k], PWR_CHARGE_W);
     assert!((trace.pwr_em_w[k] - (pwr_dem_w - PWR_CHARGE_W)).abs() < 1e-9);
-    assert!(trace.pwr_friction_w[k].abs() < 1e-9, "{}", trace.pwr_friction_w[k]);
+    assert!(
+        trace.pwr_friction_w[k].abs() < 1e-9,
+        "{}",
+        trace.pwr_friction_w[k]
+    );
     assert_eq!(mode(trace, k), Mode::HybridCharging as u8);
     // From SoC₀ = 0.80 = soc_off the hysteresis is clear: the same step 13 is pure electric.
     let (_, run, _) = run_nedc(&vehicle, 0.80);
@@ -123,7 +127,11 @@ fn every_nedc_step_follows_the_rule_and_soc_stays_in_its_band() {
             // Charging while braking: the engine gives at most the charging power.
             assert!(ice <= PWR_CHARGE_W, "step {k}: {ice}");
             // (≥ 0 to rounding: friction is P_ice + P_em − P_dem.)
-            assert!(trace.pwr_friction_w[k] > -1e-9, "step {k}: {}", trace.pwr_friction_w[k]);
+            assert!(
+                trace.pwr_friction_w[k] > -1e-9,
+                "step {k}: {}",
+                trace.pwr_friction_w[k]
+            );
         }
     }
     // The controller's own record of its decisions agrees with the rule re-derived from the trace.
