@@ -80,26 +80,31 @@ pub struct Split {
 
 impl Split {
     /// The engine's power at the wheel, W (≥ 0).
+    #[inline]
     pub fn pwr_ice_w(&self) -> f64 {
         self.pwr_ice_w
     }
 
     /// The motor's power at the wheel, W (positive motoring, negative generating).
+    #[inline]
     pub fn pwr_em_w(&self) -> f64 {
         self.pwr_em_w
     }
 
     /// The friction brakes' power, W (≥ 0: what they dissipate).
+    #[inline]
     pub fn pwr_friction_w(&self) -> f64 {
         self.pwr_fric_w
     }
 
     /// The traction demand that engine and motor together could not deliver, W (≥ 0).
+    #[inline]
     pub fn pwr_unmet_w(&self) -> f64 {
         self.pwr_unmet_w
     }
 
     /// The step's operating mode.
+    #[inline]
     pub fn mode(&self) -> Mode {
         self.mode
     }
