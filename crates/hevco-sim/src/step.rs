@@ -18,8 +18,8 @@
 //!   they are the loop's caches (axis cells, the cell's EMF and resistance, per-gear tables filled on
 //!   demand) whose layout the loop's instruction count was tuned on, and which change with it.
 //! - [`Split`] is opaque: a controller gets one only from [`StepContext::split_for_engine_power`],
-//!   which keeps the engine and the motor within their limits and the step's power balance exact
-//!   (`P_ice + P_em − P_friction + P_unmet = P_demand`), so that a controller written elsewhere cannot
+//!   which keeps the engine and the motor within their limits and the step's power balance
+//!   (`P_ice + P_em − P_friction + P_unmet = P_demand`, to rounding), so that a controller written elsewhere cannot
 //!   make the energy books of the run disagree or drive a component past its map. Its getters read it.
 //! - [`Controller`]: `decide`, and the speed hint [`Controller::EAGER_CELL_LIMITS`] (no effect on the
 //!   results, see there).
@@ -68,7 +68,7 @@ pub(crate) fn max_slow(a: f64, b: f64) -> f64 {
 ///
 /// Opaque outside the crate: a controller gets one from [`StepContext::split_for_engine_power`] (see
 /// the module's notes), and reads it with the getters below. Within a split
-/// `pwr_ice_w + pwr_em_w − pwr_friction_w + pwr_unmet_w` is the step's demand.
+/// `pwr_ice_w + pwr_em_w − pwr_friction_w + pwr_unmet_w` is the step's demand (to rounding).
 #[derive(Debug, Clone, Copy)]
 pub struct Split {
     pub(crate) pwr_ice_w: f64,
@@ -91,7 +91,7 @@ impl Split {
         self.pwr_em_w
     }
 
-    /// The friction brakes' power, W (≥ 0: what they dissipate).
+    /// The friction brakes' power, W (≥ 0 to rounding: what they dissipate).
     #[inline]
     pub fn pwr_friction_w(&self) -> f64 {
         self.pwr_fric_w
