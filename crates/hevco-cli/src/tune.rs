@@ -35,12 +35,13 @@ pub(crate) fn run_tune(a: TuneArgs) -> Result<Outcome> {
         output::print(&format!("{}\n", serde_json::to_string_pretty(&r)?))?;
     } else {
         let mut text = format!(
-            "tuned control of {:.1} kW / {:.2} kWh / {:.1} kW on {} ({} formulation, {} runs)\n",
+            "tuned control of {:.1} kW / {:.2} kWh / {:.1} kW on {} ({} formulation, braking: {}, {} runs)\n",
             design.ice_kw,
             design.batt_kwh,
             design.em_kw,
             r.cycle,
             config.ems.formulation.name(),
+            r.braking,
             r.evaluations
         );
         for (name, value) in &r.control {
@@ -61,7 +62,8 @@ pub(crate) fn run_tune(a: TuneArgs) -> Result<Outcome> {
         if let Some(dp) = &r.dp_reference {
             let words = ("more", "less");
             text += &format!(
-                "DP on the same design: {:.3} L/100 km; the tuned rules burn {} ({} charge-corrected){}\n",
+                "DP on the same design (braking: {}): {:.3} L/100 km; the tuned rules burn {} ({} charge-corrected){}\n",
+                dp.dp_braking,
                 dp.fuel_l_per_100km_dp,
                 DpReference::gap_words(dp.gap_pct, words),
                 DpReference::gap_words(dp.gap_pct_corrected, words),

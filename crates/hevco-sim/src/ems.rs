@@ -272,7 +272,24 @@ pub enum Formulation {
     Bms,
 }
 
+/// The braking rule of a run in words, for reports: `clamped` = charging clamped at the C-rate
+/// limit of eq. 23 with the friction brakes taking the rest (`bms`, or a planner's hard limit).
+pub fn braking_rule_words(clamped: bool) -> &'static str {
+    if clamped {
+        "charging clamped at the C-rate limit, friction brakes beyond"
+    } else {
+        "regeneration into the pack (motor and V_max), C-rate limit measured"
+    }
+}
+
 impl Formulation {
+    /// Whether a planning controller (ECMS, DP) with this `hard_c_rate_limit` clamps charging at the
+    /// C-rate limit under this formulation: always under `bms` (its battery management clamps the
+    /// plant); under `paper` only with `Some(true)`.
+    pub fn planner_clamps(self, hard_c_rate_limit: Option<bool>) -> bool {
+        self == Formulation::Bms || hard_c_rate_limit == Some(true)
+    }
+
     /// Both, in the order of their names.
     pub const ALL: [Formulation; 2] = [Formulation::Paper, Formulation::Bms];
 
@@ -375,13 +392,29 @@ impl EmsParams {
         }
     }
 
-    /// These parameters with the charging C-rate limit (eq. 23) enforced as a hard limit on the pack,
-    /// as the ECMS and the DP take it whatever the formulation: they never charge beyond −3 C (braking
-    /// beyond goes to the friction brakes). For a design whose regeneration stays within −3 C (every
-    /// design the rules can run feasibly under `paper`) this is the paper's problem with eq. 23 as a
-    /// constraint on the control; the SoC₀ and window are kept.
+    /// These parameters with the charging C-rate limit (eq. 23) enforced as a hard limit on the pack
+    /// (the `bms` plant: charging clamped at −3 C, braking beyond goes to the friction brakes); the
+    /// SoC₀ and window are kept. What the ECMS and the DP run when their `hard_c_rate_limit` is true
+    /// ([`EmsParams::for_planner`]).
     pub fn with_hard_c_rate_limit(&self) -> Self {
         self.with_formulation(Formulation::Bms)
+    }
+
+    /// Whether a planning controller (ECMS, DP) clamps charging at the C-rate limit: its explicit
+    /// `hard_c_rate_limit`, else the formulation's rule (`bms` clamps; `paper` does not: braking
+    /// goes to the pack as the rules' regenerative-braking mode has it and eq. 23 is measured).
+    pub fn planner_clamps(&self, hard_c_rate_limit: Option<bool>) -> bool {
+        self.formulation.planner_clamps(hard_c_rate_limit)
+    }
+
+    /// The parameters a planning controller (ECMS, DP) runs under: these, or with the hard limit
+    /// when [`EmsParams::planner_clamps`].
+    pub fn for_planner(&self, hard_c_rate_limit: Option<bool>) -> Self {
+        if self.planner_clamps(hard_c_rate_limit) {
+            self.with_hard_c_rate_limit()
+        } else {
+            *self
+        }
     }
 
     /// Checks every field (messages name `ems.<key>`, the key of the `[ems]` table).

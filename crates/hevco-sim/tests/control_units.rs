@@ -302,7 +302,8 @@ fn the_dp_grid_is_the_documented_window_and_holds_the_boundary_lines() {
         em_kw: 50.0,
         batt_kwh: 3.0,
     });
-    let ems = EmsParams::default();
+    // Under `bms`: 30/3/50 breaks eq. 23 under `paper` whatever the controller (`braking_rule.rs`).
+    let ems = common::ems(20.0);
     let eps = SimOptions::default().limits.soc_window_eps;
     let (lo, hi) = (
         ems.window.soc_min - eps + SOC_GRID_GUARD,

@@ -51,10 +51,12 @@ fn dp(vehicle: &Vehicle, demand: &WheelDemand, n_soc: usize, n_control: usize) -
         n_control,
         ..Default::default()
     };
+    // Under `bms`, as the rules it is compared with (30/3/50 breaks eq. 23 under `paper` whatever
+    // the controller: `braking_rule.rs`).
     dp_optimal(
         vehicle,
         &params,
-        &EmsParams::default(),
+        &common::ems(20.0),
         demand,
         &SimOptions::default(),
     )

@@ -251,7 +251,8 @@ fn engine_peak_efficiency_bound(vehicle: &Vehicle) -> f64 {
 
 #[test]
 fn dp_fuel_is_above_an_energy_lower_bound_on_every_cycle() {
-    let ems = EmsParams::default();
+    // Under `bms`: 30/3/50 breaks eq. 23 under `paper` whatever the controller (`braking_rule.rs`).
+    let ems = common::ems(20.0);
     let options = SimOptions::default();
     for (design_name, design) in [
         ("before_84_9_97", Design::PAPER_BEFORE),

@@ -1,4 +1,5 @@
-//! The DP under the paper's formulation (`DpParams::hard_c_rate_limit = false`): regeneration goes to
+//! The DP under the paper's formulation (its default since issue 25; `hard_c_rate_limit = Some(true)`
+//! the clamp on request): regeneration goes to
 //! the pack as the rules have it (no friction blending to stay within −3 C) and eq. 23 is a
 //! constraint on the DP's states, with a second pass over (SoC, `V_cp`) where the C-rate comes near
 //! the limit.
@@ -27,9 +28,17 @@ fn run(design: Design, cycle: &hevco_sim::cycle::DriveCycle, ems: &EmsParams, pa
     dp_optimal(&vehicle, &params, ems, &demand, &SimOptions::default()).expect("valid DP")
 }
 
+/// The DP with eq. 23 a hard limit whatever the formulation (the explicit option).
+fn hard() -> DpParams {
+    DpParams {
+        hard_c_rate_limit: Some(true),
+        ..Default::default()
+    }
+}
+
 fn paper(n_vcp: usize) -> DpParams {
     DpParams {
-        hard_c_rate_limit: false,
+        hard_c_rate_limit: Some(false),
         n_vcp,
         ..Default::default()
     }
@@ -50,7 +59,7 @@ fn where_the_c_rate_never_binds_the_paper_dp_is_the_hard_limit_dp() {
     };
     let ems = EmsParams::default();
     for cycle in common::standard_cycles() {
-        let hard = run(design, &cycle, &ems, DpParams::default());
+        let hard = run(design, &cycle, &ems, hard());
         let soft = run(design, &cycle, &ems, paper(33));
         let (h, s) = (&hard.result.summary, &soft.result.summary);
         println!(
@@ -77,7 +86,7 @@ fn where_the_c_rate_never_binds_the_paper_dp_is_the_hard_limit_dp() {
 fn at_the_c_rate_edge_the_paper_dp_meets_eq_23_and_converges_in_v_cp() {
     let nedc = hevco_sim::cycle::DriveCycle::nedc();
     let ems = EmsParams::default();
-    let hard = run(EDGE, &nedc, &ems, DpParams::default());
+    let hard = run(EDGE, &nedc, &ems, hard());
     let first = run(EDGE, &nedc, &ems, paper(0));
     let fuel = |r: &DpRun| r.result.summary.fuel_l_per_100km;
     println!(
@@ -125,7 +134,7 @@ fn under_bms_the_switch_changes_nothing() {
     let nedc = hevco_sim::cycle::DriveCycle::nedc();
     let ems = common::ems(20.0);
     for design in [EDGE, Design::PAPER_BEFORE] {
-        let hard = run(design, &nedc, &ems, DpParams::default());
+        let hard = run(design, &nedc, &ems, hard());
         let soft = run(design, &nedc, &ems, paper(33));
         assert_eq!(hard.pwr_ice_w, soft.pwr_ice_w, "{design:?}");
         assert_eq!(

@@ -24,7 +24,9 @@ fn small() -> Design {
 #[test]
 fn ecms_is_charge_sustaining_and_above_the_dp_bound_on_every_cycle() {
     let options = SimOptions::default();
-    let ems = EmsParams::default();
+    // Under `bms`, as the rules it is compared with (30/3/50 breaks eq. 23 under `paper` whatever
+    // the controller: `braking_rule.rs`).
+    let ems = common::ems(20.0);
     for (design_name, design) in [
         ("before_84_9_97", Design::PAPER_BEFORE),
         ("small_30_3_50", small()),

@@ -117,6 +117,7 @@ pub fn simulate_design(
         report.controller = ControllerInfo {
             strategy: strategy.strategy().name().into(),
             formulation: ems.formulation.name().into(),
+            braking: strategy.braking_rule(ems.formulation).into(),
             tau_s: (*strategy == StrategyConfig::Rule).then_some(point.tau.s()),
             ecms_s: run.ecms_s,
             ecms_s_given: strategy.ecms().map(|ecms| ecms.s.is_some()),

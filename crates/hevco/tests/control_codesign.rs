@@ -95,17 +95,18 @@ fn default_study_keeps_the_cost_optimum_and_cuts_its_fuel_and_beats_the_sequenti
         r.after.fuel_l_per_100km
     );
     // At that edge the rules meet −3 C at the last braking by charging while braking from high
-    // speed (`brake_charge_fraction`), as DP does: measured gap 4.43 % (4.75 % under the pack-sized
-    // DC-DC; 9.79 % without that rule).
+    // speed (`brake_charge_fraction`), as DP does. The reference is the DP under the study's own
+    // formulation (`paper`: regeneration into the pack, eq. 23 measured; issue 25): measured gap
+    // 2.83 % (4.43 % against the DP with eq. 23 a hard limit, before issue 25).
     let dp = r.dp_reference.unwrap();
     let gap = dp.gap_pct;
-    assert!(gap <= 5.0, "gap {gap:.2} % (measured 4.43 %)");
+    assert!(gap <= 5.0, "gap {gap:.2} % (measured 2.83 %)");
     // The rules end lower in the charge band than the DP: at equal stored energy (charge-corrected
-    // fuel) the gap is 4.98 % (5.52 % under the pack-sized DC-DC).
-    assert!(dp.dp_hard_c_rate_limit);
+    // fuel) the gap is 3.59 % (4.98 % against the hard-limit DP).
+    assert!(!dp.dp_hard_c_rate_limit && dp.dp_all_ok);
     assert!(
         dp.gap_pct_corrected > gap && dp.gap_pct_corrected <= 5.6,
-        "charge-corrected gap {:.2} % (measured 4.98 %)",
+        "charge-corrected gap {:.2} % (measured 3.59 %)",
         dp.gap_pct_corrected
     );
     let c_rate = r.margins_after.iter().find(|m| m.id == "c_rate").unwrap();

@@ -43,8 +43,13 @@ fn the_reference_reads_its_own_section_and_the_old_bool() {
         coarse.fuel_l_per_100km_controller,
         default.fuel_l_per_100km_controller
     );
+    // By default the reference follows the study's formulation (`paper`: eq. 23 measured, not a
+    // clamp); the clamp is the explicit option.
     let paper = reference("[dp_reference]\nhard_c_rate_limit = false\n").expect("on");
-    assert!(!paper.dp_hard_c_rate_limit && default.dp_hard_c_rate_limit);
+    assert_eq!(paper, default);
+    assert!(!default.dp_hard_c_rate_limit && default.dp_braking.contains("measured"));
+    let hard = reference("[dp_reference]\nhard_c_rate_limit = true\n").expect("on");
+    assert!(hard.dp_hard_c_rate_limit && hard.dp_braking.contains("clamped"));
 }
 
 #[test]

@@ -31,8 +31,12 @@
 //! (it ends near SoC₀, the DP up to ε₀/2 lower), and 9–31 % below the rules at their best τ. The
 //! whole bisection on the NEDC takes ≈ 20 ms (`cargo bench -p hevco-sim --bench dp`).
 //!
-//! Like the DP, the ECMS takes the charging C-rate limit of eq. 23 as a hard limit on the pack whatever
-//! the formulation ([`crate::ems::EmsParams::with_hard_c_rate_limit`]).
+//! **Eq. 23.** Like the DP, the ECMS follows the formulation by default
+//! ([`EcmsParams::hard_c_rate_limit`] `None`, [`crate::ems::EmsParams::for_planner`]): under `paper`
+//! braking goes to the pack as the rules' regenerative-braking mode has it and a candidate whose cell
+//! power lies beyond the −3 C power pays `unmet_penalty` W per W beyond it, so eq. 23 is a constraint
+//! the run is measured against; under `bms` (or with `hard_c_rate_limit = true`) charging is clamped
+//! at −3 C and the friction brakes take the rest.
 
 use serde::{Deserialize, Serialize};
 
@@ -65,8 +69,14 @@ pub struct EcmsParams {
     pub max_iterations: usize,
     /// The bisection stops when `|SoC_f − SoC₀|` is below this fraction of ε₀ (default 1/3).
     pub cs_tolerance_fraction: f64,
-    /// Penalty on traction not delivered, W of fuel power per W (default 100).
+    /// Penalty on traction not delivered, W of fuel power per W (default 100); also on cell power
+    /// beyond the −3 C power when eq. 23 is a constraint (`paper`, not clamped).
     pub unmet_penalty: f64,
+    /// Take eq. 23 as a hard limit on the pack (charging clamped at −3 C, friction brakes beyond):
+    /// `Some(true)` whatever the formulation; `None` (default) or `Some(false)` as the formulation has
+    /// it ([`crate::ems::EmsParams::planner_clamps`]: `bms` clamps, `paper` measures).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hard_c_rate_limit: Option<bool>,
 }
 
 impl Default for EcmsParams {
@@ -80,6 +90,7 @@ impl Default for EcmsParams {
             max_iterations: 40,
             cs_tolerance_fraction: 1.0 / 3.0,
             unmet_penalty: 100.0,
+            hard_c_rate_limit: None,
         }
     }
 }
@@ -171,10 +182,13 @@ impl Controller for EcmsPolicy {
         let mut best = (f64::INFINITY, usize::MAX);
         for strict in [true, false] {
             for (j, cand) in self.candidates.iter().enumerate() {
-                // Under `bms` (the ECMS's formulation) the window ends at the C-rate limit, so
-                // `c_rate_excess_w` is zero.
-                let Some(PackPower { pwr_w, excess_w, .. }) =
-                    pack_power(kind, cand, j == last, &cell, strict)
+                // Clamped (`bms`, or the hard limit) the window ends at the C-rate limit, so
+                // `c_rate_excess_w` is zero; under `paper` it is the charging beyond −3 C.
+                let Some(PackPower {
+                    pwr_w,
+                    excess_w,
+                    c_rate_excess_w,
+                }) = pack_power(kind, cand, j == last, &cell, strict)
                 else {
                     continue;
                 };
@@ -183,7 +197,8 @@ impl Controller for EcmsPolicy {
                 let cost_w = cand.fuel_rate_g_s * self.lhv_j_per_g
                     + start_w
                     + s_eff * pwr_chem_w
-                    + self.params.unmet_penalty * (cand.pwr_unmet_w + excess_w * pt.n_cells);
+                    + self.params.unmet_penalty
+                        * (cand.pwr_unmet_w + (excess_w + c_rate_excess_w) * pt.n_cells);
                 if cost_w < best.0 {
                     best = (cost_w, j);
                 }
@@ -209,7 +224,7 @@ pub(crate) fn simulate_ecms(
     params.validate()?;
     ems.validate()?;
     check_range("ecms.s", s, 1e-3, 1e3, "(W fuel per W battery)")?;
-    let ems = &ems.with_hard_c_rate_limit();
+    let ems = &ems.for_planner(params.hard_c_rate_limit);
     let mut policy = EcmsPolicy {
         params: *params,
         s,

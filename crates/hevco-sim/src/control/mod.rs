@@ -126,13 +126,22 @@ impl<'de> Deserialize<'de> for StrategyConfig {
         let strategy = table.strategy;
         // Another controller's table is refused unless it is that controller's defaults, which change
         // nothing (the configurations hevco wrote into results folders before the tables were
-        // exclusive list every controller's defaults).
+        // exclusive list every controller's defaults; the DP's then had `hard_c_rate_limit = true`).
         let given = [
             (
                 Strategy::Ecms,
                 table.ecms.is_some_and(|e| e != Default::default()),
             ),
-            (Strategy::Dp, table.dp.is_some_and(|d| d != Default::default())),
+            (
+                Strategy::Dp,
+                table.dp.is_some_and(|d| {
+                    let old_default = crate::dp::DpParams {
+                        hard_c_rate_limit: Some(true),
+                        ..Default::default()
+                    };
+                    d != Default::default() && d != old_default
+                }),
+            ),
         ];
         let misplaced = given.iter().find(|(owner, given)| *given && *owner != strategy);
         if let Some((owner, key)) = misplaced.and_then(|(o, _)| Some((o, o.settings_key()?))) {
@@ -214,6 +223,23 @@ impl StrategyConfig {
             StrategyConfig::Ecms { ecms } => ecms.validate(),
             StrategyConfig::Dp { dp } => dp.validate(),
         }
+    }
+
+    /// Whether this controller clamps charging at the C-rate limit of eq. 23 under `formulation`
+    /// (the rules: only under `bms`; ECMS and DP: their `hard_c_rate_limit`, else the formulation's
+    /// rule, [`crate::ems::Formulation::planner_clamps`]).
+    pub fn clamps_charging(&self, formulation: crate::ems::Formulation) -> bool {
+        match self {
+            StrategyConfig::Rule => formulation == crate::ems::Formulation::Bms,
+            StrategyConfig::Ecms { ecms } => formulation.planner_clamps(ecms.hard_c_rate_limit),
+            StrategyConfig::Dp { dp } => formulation.planner_clamps(dp.hard_c_rate_limit),
+        }
+    }
+
+    /// The braking rule this controller runs under `formulation`, in words (reports, beside the
+    /// formulation's name).
+    pub fn braking_rule(&self, formulation: crate::ems::Formulation) -> &'static str {
+        crate::ems::braking_rule_words(self.clamps_charging(formulation))
     }
 
     /// The controller and its settings in words (reports).

@@ -5,7 +5,7 @@
 //! [dp_reference]
 //! enabled = true                 # one DP run of the optimum on the primary cycle (≈ 0.15 s)
 //! n_soc = 201                    # and any key of hevco_sim::dp::DpParams (README: [dp_reference])
-//! hard_c_rate_limit = true
+//! hard_c_rate_limit = true      # optional: clamp charging at −3 C whatever the formulation
 //! ```
 //!
 //! The top-level bool of earlier files, `dp_reference = true` / `false`, still reads: the reference on
@@ -23,7 +23,7 @@ use hevco_sim::error::SimError;
 pub struct DpReferenceConfig {
     /// Run the reference (default true).
     pub enabled: bool,
-    /// Its grid and penalties (default: [`DpParams`]'s, eq. 23 a hard limit).
+    /// Its grid and penalties (default: [`DpParams`]'s, eq. 23 as the study's formulation has it).
     pub dp: DpParams,
 }
 
@@ -194,7 +194,7 @@ mod tests {
         .unwrap();
         assert!(table.dp_reference.enabled);
         assert_eq!(table.dp_reference.dp.n_soc, 101);
-        assert!(!table.dp_reference.dp.hard_c_rate_limit);
+        assert_eq!(table.dp_reference.dp.hard_c_rate_limit, Some(false));
         let inline =
             Config::from_toml_str("dp_reference = { enabled = false, n_control = 21 }\n", "s.toml").unwrap();
         assert!(!inline.dp_reference.enabled);

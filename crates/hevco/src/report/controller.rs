@@ -10,6 +10,10 @@ pub struct ControllerInfo {
     pub strategy: String,
     /// The formulation: `paper` or `bms` (see `hevco_sim::ems::Formulation`).
     pub formulation: String,
+    /// The braking rule the controller ran under that formulation, in words
+    /// (`hevco_sim::control::StrategyConfig::braking_rule`; empty in reports written before it).
+    #[serde(default)]
+    pub braking: String,
     /// The low-pass-filter τ of the rules, s (`None` for ECMS and DP, which have none).
     #[serde(default)]
     pub tau_s: Option<f64>,
@@ -55,7 +59,14 @@ impl ControllerInfo {
             ),
             other => other.to_string(),
         };
-        format!("{params}; formulation {}", self.formulation)
+        if self.braking.is_empty() {
+            format!("{params}; formulation {}", self.formulation)
+        } else {
+            format!(
+                "{params}; formulation {}, braking: {}",
+                self.formulation, self.braking
+            )
+        }
     }
 }
 
@@ -64,6 +75,7 @@ impl Default for ControllerInfo {
         Self {
             strategy: "rule".into(),
             formulation: "paper".into(),
+            braking: String::new(),
             tau_s: None,
             ecms_s: None,
             ecms_s_given: None,

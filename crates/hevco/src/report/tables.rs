@@ -25,11 +25,16 @@ pub fn tables_markdown(result: &StudyResult, bounds: &Bounds) -> String {
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "# Co-design results ({}, seed {}, objective `{:?}`, formulation `{}`)\n",
+        "# Co-design results ({}, seed {}, objective `{:?}`, formulation `{}`{})\n",
         result.cycle,
         result.seed,
         result.objective,
-        result.formulation.name()
+        result.formulation.name(),
+        if result.braking.is_empty() {
+            String::new()
+        } else {
+            format!(", braking: {}", result.braking)
+        }
     );
     let _ = writeln!(
         t,
@@ -252,9 +257,9 @@ pub fn tables_markdown(result: &StudyResult, bounds: &Bounds) -> String {
             "Controller vs the global optimum (dynamic programming, same design and models, {}, {}): {:.3} L/100 km against {:.3} L/100 km for DP, {} the fuel lower bound; charge-corrected {:.3} against {:.3}, {}{}.\n",
             result.cycle.split(" + ").next().unwrap_or(""),
             if d.dp_hard_c_rate_limit {
-                "eq. 23 a hard limit on the DP"
+                "eq. 23 a hard limit on the DP (charging clamped at −3 C, friction brakes beyond)"
             } else {
-                "the DP under the study's formulation"
+                "the DP under the study's formulation (regeneration into the pack, eq. 23 measured)"
             },
             d.fuel_l_per_100km_controller,
             d.fuel_l_per_100km_dp,

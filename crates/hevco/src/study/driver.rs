@@ -151,6 +151,11 @@ impl Study {
             objective: self.config.objective.kind,
             formulation: self.config.ems.formulation,
             controller: self.config.controller,
+            braking: self
+                .config
+                .controller
+                .braking_rule(self.config.ems.formulation)
+                .into(),
             control_tuned: self.config.control.tune.clone(),
             cycle: self
                 .cycles

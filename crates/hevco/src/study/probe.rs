@@ -14,10 +14,12 @@ impl Study {
         let vehicle = self.vehicle(outcome.design.design()).ok()?;
         let demand = &self.demands(&vehicle)[0];
         // The DP's own loop asks the stop flag at every step: a stopped study gets no reference.
+        let ems = self.ems_of(outcome.design.tau, &outcome.design.control);
+        let clamped = ems.planner_clamps(reference.dp.hard_c_rate_limit);
         let run = hevco_sim::dp::dp_optimal_until(
             &vehicle,
             &reference.dp,
-            &self.ems_of(outcome.design.tau, &outcome.design.control),
+            &ems,
             demand,
             &self.options(false),
             &|| self.stopped(),
@@ -47,7 +49,8 @@ impl Study {
             fuel_l_per_100km_controller_corrected: own_corrected,
             fuel_l_per_100km_dp_corrected: dp_corrected,
             gap_pct_corrected: gap(own_corrected, dp_corrected),
-            dp_hard_c_rate_limit: reference.dp.hard_c_rate_limit,
+            dp_hard_c_rate_limit: clamped,
+            dp_braking: hevco_sim::ems::braking_rule_words(clamped).into(),
             controller_broken: names(&outcome.summary.constraints),
             dp_broken: names(&run.result.summary.constraints),
         })

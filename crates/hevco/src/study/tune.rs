@@ -10,6 +10,9 @@ pub struct TuneResult {
     pub cycle: String,
     /// The formulation of the run.
     pub formulation: hevco_sim::ems::Formulation,
+    /// The braking rule of the study's controller under it, in words.
+    #[serde(default)]
+    pub braking: String,
     /// The design with its tuned control.
     pub design: DesignPoint,
     /// The tuned control vector: each tuned parameter by name (τ in s).
@@ -62,6 +65,11 @@ impl Study {
                 .collect::<Vec<_>>()
                 .join(" + "),
             formulation: self.config.ems.formulation,
+            braking: self
+                .config
+                .controller
+                .braking_rule(self.config.ems.formulation)
+                .into(),
             design: point,
             control,
             fuel_l_per_100km: outcome.fuel_l_per_100km,

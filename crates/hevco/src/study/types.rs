@@ -234,10 +234,15 @@ pub struct DpReference {
     /// compares them at equal stored energy.
     #[serde(default)]
     pub gap_pct_corrected: f64,
-    /// The DP took eq. 23 as a hard limit (`[dp_reference] hard_c_rate_limit`, default true);
-    /// false: it solved the study's formulation.
+    /// The DP took eq. 23 as a hard limit, charging clamped at −3 C (`[dp_reference]
+    /// hard_c_rate_limit`; by default as the formulation has it: true under `bms`, false under
+    /// `paper`, where the DP solves the study's problem with eq. 23 measured).
     #[serde(default)]
     pub dp_hard_c_rate_limit: bool,
+    /// The DP's braking rule in words (`hevco_sim::ems::braking_rule_words`; empty in results
+    /// written before it existed).
+    #[serde(default)]
+    pub dp_braking: String,
     /// The constraints the controller's run breaks on that cycle (empty: feasible; empty too in
     /// results written before it existed).
     #[serde(default)]
@@ -264,6 +269,10 @@ pub struct StudyResult {
     /// The study's energy-management controller and its settings (`[controller]`).
     #[serde(default)]
     pub controller: hevco_sim::control::StrategyConfig,
+    /// The braking rule of the study's controller under its formulation, in words
+    /// (`StrategyConfig::braking_rule`; empty in results written before it existed).
+    #[serde(default)]
+    pub braking: String,
     /// The rule parameters the inner loop tuned (`[control] tune`; empty: none).
     #[serde(default)]
     pub control_tuned: Vec<crate::control::ControlParam>,

@@ -25,14 +25,17 @@
 //! as in [`crate::sim::ControllerSpec::Prescribed`]; in braking the friction brakes take what the motor
 //! and pack cannot absorb.
 //!
-//! **Eq. 23: a hard limit by default, a constraint under `paper` on request.** By default
-//! ([`DpParams::hard_c_rate_limit`] true) the DP never charges beyond the C-rate limit whatever the
-//! formulation ([`crate::ems::EmsParams::with_hard_c_rate_limit`]): braking beyond −3 C goes to the
-//! friction brakes, which the rules may not do under `paper`, so at a design on the C-rate edge this is
-//! a relaxation of the rules' problem. With `hard_c_rate_limit = false` the DP solves the formulation
-//! of its `EmsParams`: under `paper` regeneration goes to the pack as the motor and V_max allow, and a
-//! cell power beyond the −3 C power (`CellAt::pwr_c_rate_w`) costs `c_rate_penalty_g_per_kj`
-//! (10⁴ times its fuel value; in traction such a candidate is infeasible). At the C-rate edge a few
+//! **Eq. 23: as the formulation has it by default, a hard limit on request.** By default
+//! ([`DpParams::hard_c_rate_limit`] `None`) the DP solves the formulation of its `EmsParams`
+//! ([`crate::ems::EmsParams::for_planner`]): under `paper` regeneration goes to the pack as the motor
+//! and V_max allow (the rules' regenerative-braking mode), and a cell power beyond the −3 C power
+//! (`CellAt::pwr_c_rate_w`) costs `c_rate_penalty_g_per_kj` (10⁴ times its fuel value; in traction
+//! such a candidate is infeasible), so eq. 23 is a constraint its forward run is measured against;
+//! under `bms` charging is clamped at −3 C (the friction brakes take the rest). With
+//! `hard_c_rate_limit = Some(true)` the DP clamps whatever the formulation
+//! ([`crate::ems::EmsParams::with_hard_c_rate_limit`]), which at a design on the C-rate edge is a
+//! relaxation of the rules' problem under `paper` (the reference of the study before session 7). At
+//! the C-rate edge a few
 //! millivolts of polarisation voltage decide the last braking of the NEDC, which a DP over the SoC
 //! alone cannot plan: when the first pass's forward run breaks eq. 23, a second pass carries `V_cp`
 //! as a state (`n_vcp` points over 1.5 × the first run's range + 10 mV, linear between them) over the
@@ -46,8 +49,8 @@
 //! within eq. 23; 0.8 / 1.3 / 2.2 / 3.7 / 7.3 s per run (`hevco simulate --ems dp`, machine shared).
 //! Where no control meets eq. 23 under `paper` (the paper's "before" design, 84/9/97, on the HWFET:
 //! the rules break it at every τ of 1 … 1000 s, best −3.135, and after `hevco tune`, −3.1) the DP's
-//! forward run breaks it least (−3.084). The default stays the hard limit: the second pass costs
-//! ≈ 2 s per design on the C-rate edge (33 points), which the study's reference would pay twice.
+//! forward run breaks it least (−3.084). The second pass costs ≈ 2 s per design on the C-rate edge
+//! (33 points).
 //!
 //! **Cell model of the state.** The DP state is the SoC alone: the polarisation voltage of the
 //! Thevenin cell is neglected (`V_cp = 0`), so the current of a cell power `P` is
@@ -148,14 +151,15 @@ pub struct DpParams {
     /// `paper` the DP, like the rules, cannot send regeneration to the friction brakes to stay within
     /// the limit; the penalty makes it avoid the states from which braking would break it.
     pub c_rate_penalty_g_per_kj: f64,
-    /// Take eq. 23 as a hard limit on the pack whatever the formulation (charging clamped at −3 C,
-    /// the friction brakes take the rest: the problem of the `bms` formulation, see
-    /// [`crate::ems::EmsParams::with_hard_c_rate_limit`]). Default true (the reference of the study
-    /// so far). False: the DP solves the formulation of its `EmsParams`: under `paper` regeneration
-    /// goes to the pack as the rules have it and eq. 23 is a constraint (penalty
-    /// `c_rate_penalty_g_per_kj`, second pass over `V_cp`; see the module docs for what it measures
-    /// and what it costs).
-    pub hard_c_rate_limit: bool,
+    /// Take eq. 23 as a hard limit on the pack (charging clamped at −3 C, the friction brakes take
+    /// the rest: the problem of the `bms` formulation, see
+    /// [`crate::ems::EmsParams::with_hard_c_rate_limit`]): `Some(true)` whatever the formulation;
+    /// `None` (default) or `Some(false)` as the formulation has it
+    /// ([`crate::ems::EmsParams::planner_clamps`]: `bms` clamps; under `paper` regeneration goes to
+    /// the pack as the rules have it and eq. 23 is a constraint: penalty `c_rate_penalty_g_per_kj`,
+    /// second pass over `V_cp`; see the module docs for what it measures and what it costs).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hard_c_rate_limit: Option<bool>,
     /// Polarisation-voltage grid points of the second pass (default 33; 0 or 1: no second pass). The
     /// first pass neglects `V_cp`; when its forward run breaks the C-rate limit (which it can under
     /// `paper`, where the limit is a constraint the DP must meet at the cell's true voltage, and where
@@ -177,7 +181,7 @@ impl Default for DpParams {
             unmet_penalty_g_per_kj: 10.0,
             soc_penalty_g_per_pct: 1000.0,
             c_rate_penalty_g_per_kj: 1000.0,
-            hard_c_rate_limit: true,
+            hard_c_rate_limit: None,
             n_vcp: 33,
             vcp_terminal_fraction: 0.9,
         }
@@ -278,8 +282,7 @@ pub fn dp_optimal_until(
 ) -> Result<Option<DpRun>, SimError> {
     dp.validate()?;
     ems.validate()?;
-    let hard = ems.with_hard_c_rate_limit();
-    let ems = if dp.hard_c_rate_limit { &hard } else { ems };
+    let ems = &ems.for_planner(dp.hard_c_rate_limit);
     let pt = Powertrain::new(vehicle, ems.formulation)?;
     let mut plan: Option<VcpPlan> = None;
     loop {
