@@ -16,7 +16,9 @@ fn simulate_json(args: &[&str]) -> serde_json::Value {
 
 #[test]
 fn dp_is_a_lower_bound_for_rules_and_ecms() {
-    for design in [["84", "9", "97"], ["30", "3", "50"]] {
+    // 30/7.5/50, not the small 30/3/50: under `paper` the latter breaks eq. 23 whatever the
+    // controller (`the_same_braking_rule_judges_every_controller`).
+    for design in [["84", "9", "97"], ["30", "7.5", "50"]] {
         let d = [
             "--ice-kw",
             design[0],
@@ -41,6 +43,32 @@ fn dp_is_a_lower_bound_for_rules_and_ecms() {
                 assert!(f_dp <= rule["fuel_l"].as_f64().unwrap(), "tau {tau}");
             }
         }
+    }
+}
+
+#[test]
+fn the_same_braking_rule_judges_every_controller() {
+    // Issue 25 case 4: the paper's small design 30/3/50 on the NEDC asks the pack for −6.9 C at the
+    // last braking. Under `paper` (regeneration into the pack, eq. 23 measured) the rules, the ECMS
+    // and the DP all break eq. 23; under `bms` all three clamp and meet it; and the output names the
+    // braking rule beside the formulation.
+    let d = ["--ice-kw", "30", "--batt-kwh", "3", "--em-kw", "50"];
+    for (formulation, ok, words) in [("paper", false, "measured"), ("bms", true, "clamped")] {
+        for ems in ["rule", "ecms", "dp"] {
+            let run = simulate_json(&[&d[..], &["--ems", ems, "--formulation", formulation]].concat());
+            let what = format!("{ems} under {formulation}: lowest C-rate {}", run["c_rate_min"]);
+            assert_eq!(run["constraints"]["c_rate"]["ok"], ok, "{what}");
+            assert_eq!(run["controller"]["formulation"], formulation, "{what}");
+            let braking = run["controller"]["braking"].as_str().unwrap();
+            assert!(braking.contains(words), "{what}: {braking}");
+        }
+    }
+    // A pack large enough: feasible for the ECMS and the DP under `paper` (the rules need their
+    // tuned control, `hevco tune`).
+    let d = ["--ice-kw", "30", "--batt-kwh", "7.5", "--em-kw", "50"];
+    for ems in ["ecms", "dp"] {
+        let run = simulate_json(&[&d[..], &["--ems", ems]].concat());
+        assert_eq!(run["all_ok"], true, "{ems}: {run}");
     }
 }
 
