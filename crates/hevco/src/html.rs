@@ -262,10 +262,15 @@ pub fn report_html(result: &StudyResult, tables_md: &str, svgs: &[(&str, &str)])
     out.push_str("<h1>Co-design of a parallel HEV: study report</h1>\n");
     let _ = writeln!(
         out,
-        "<p class=\"sub\">Cycle {} · objective <code>{}</code> · formulation <code>{}</code> · seed {} · {}</p>",
+        "<p class=\"sub\">Cycle {} · objective <code>{}</code> · formulation <code>{}</code>{} · seed {} · {}</p>",
         escape(&result.cycle),
         escape(&format!("{:?}", result.objective).to_lowercase()),
         result.formulation.name(),
+        if result.braking.is_empty() {
+            String::new()
+        } else {
+            format!(" (braking: {})", escape(&result.braking))
+        },
         result.seed,
         match result.controller {
             hevco_sim::control::StrategyConfig::Rule => "nested ACO<sub>R</sub> (sizes outside, energy-management control inside)".to_string(),
