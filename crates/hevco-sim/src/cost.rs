@@ -183,20 +183,8 @@ mod tests {
 
     #[test]
     fn the_dcdc_sized_to_the_motor_passes_its_full_load_draw_by_hand() {
-        use crate::motor::MotorMap;
-        use crate::table::{Table1, Table2};
-        // A hand map: η over 0/1000 rad/s × −200/0/200 N·m; T_max 200 N·m at 0, 100 N·m at 1000 rad/s,
-        // so the map is rated 100 kW at 1000 rad/s, where η(1000, 100) = ½·(0.50 + 0.85) = 0.675.
-        let eff = Table2::new(
-            vec![0.0, 1000.0],
-            vec![-200.0, 0.0, 200.0],
-            vec![0.80, 0.60, 0.90, 0.70, 0.50, 0.85],
-            "eff",
-        )
-        .unwrap();
-        let tmax = Table1::new(vec![0.0, 1000.0], vec![200.0, 100.0], "tmax").unwrap();
-        let tmin = Table1::new(vec![0.0, 1000.0], vec![-150.0, -80.0], "tmin").unwrap();
-        let map = std::sync::Arc::new(MotorMap::new("hand", eff, tmax, tmin, false).unwrap());
+        // motor.rs's hand map: rated 100 kW at 1000 rad/s, where η(1000, 100) = ½·(0.50 + 0.85) = 0.675.
+        let map = std::sync::Arc::new(crate::motor::tests::hand_map());
         let mut config = VehicleConfig::default();
         config.converters.aux_power_w = 500.0;
         let design = Design {

@@ -246,12 +246,12 @@ impl Motor {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// A hand-made map: efficiency over 2 speeds × 3 signed torques, limits over 2 speeds.
     /// Rated power by hand: max(0·200, 1000·100) = 100 kW.
-    fn hand_map() -> MotorMap {
+    pub(crate) fn hand_map() -> MotorMap {
         let eff = Table2::new(
             vec![0.0, 1000.0],
             vec![-200.0, 0.0, 200.0],
