@@ -2,20 +2,11 @@
 //! outer objective use. The default is raw (results unchanged); "corrected" swaps in the
 //! charge-corrected figure and nothing else (the penalties are the same).
 
-use hevco::config::{Config, FuelBasis, ObjectiveKind};
-use hevco::study::{DesignPoint, Study};
-use hevco_sim::cycle::DriveCycle;
-use hevco_sim::maps::{default_engine_map, default_motor_map};
+mod common;
 
-fn study(config: Config) -> Study {
-    Study::new(
-        config,
-        default_engine_map(),
-        default_motor_map(),
-        DriveCycle::nedc(),
-    )
-    .expect("valid study")
-}
+use common::study;
+use hevco::config::{Config, FuelBasis, ObjectiveKind};
+use hevco::study::DesignPoint;
 
 fn before(config: &Config) -> DesignPoint {
     DesignPoint {

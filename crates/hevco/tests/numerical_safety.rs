@@ -1,21 +1,12 @@
 //! Extreme designs at every corner of the bounds, and far outside them, give finite, penalised results
 //! with recorded violations — never NaN or infinity in the optimizer's archive.
 
-use hevco::config::Config;
-use hevco::study::{DesignPoint, Study};
-use hevco_sim::cycle::DriveCycle;
-use hevco_sim::ems::Formulation;
-use hevco_sim::maps::{default_engine_map, default_motor_map};
+mod common;
 
-fn study(config: Config) -> Study {
-    Study::new(
-        config,
-        default_engine_map(),
-        default_motor_map(),
-        DriveCycle::nedc(),
-    )
-    .unwrap()
-}
+use common::study;
+use hevco::config::Config;
+use hevco::study::DesignPoint;
+use hevco_sim::ems::Formulation;
 
 #[test]
 fn every_corner_of_the_bounds_is_finite() {

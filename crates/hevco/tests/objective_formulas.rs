@@ -5,11 +5,12 @@
 //! performance requirements and the derived penalty base. Each figure is a real run's summary with
 //! its constraint checks then set by hand, so the expected values are exact arithmetic.
 
+mod common;
+
+use common::study;
 use hevco::config::{Config, FuelBasis, ObjectiveKind};
 use hevco::study::{DesignPoint, MixRun, Study, PENALTY_FUEL_RANGE_L_PER_100KM, UNBUILDABLE_OBJECTIVE};
 use hevco_sim::cost::powertrain_cost;
-use hevco_sim::cycle::DriveCycle;
-use hevco_sim::maps::{default_engine_map, default_motor_map};
 use hevco_sim::performance::Performance;
 use hevco_sim::vehicle::Design;
 
@@ -27,16 +28,6 @@ fn config() -> Config {
     o.fuel_price_eur_per_l = 2.0;
     o.lifetime_km = 100_000.0;
     c
-}
-
-fn study(config: Config) -> Study {
-    Study::new(
-        config,
-        default_engine_map(),
-        default_motor_map(),
-        DriveCycle::nedc(),
-    )
-    .expect("valid study")
 }
 
 /// A real run of the before design with every constraint met, fuel 4 (raw) and 3.5 (corrected)

@@ -4,24 +4,15 @@
 //! feasible ones on both ends of the box, and the cache answers exactly what a re-evaluation would.
 //! The figures are printed with `-- --nocapture`.
 
+mod common;
+
+use common::study;
 use hevco::config::Config;
 use hevco::study::{DesignPoint, Study, StudyResult};
 use hevco::sweep::{sweep, GridRange};
-use hevco_sim::cycle::DriveCycle;
 use hevco_sim::ems::Formulation;
-use hevco_sim::maps::{default_engine_map, default_motor_map};
 use rayon::prelude::*;
 use std::ops::ControlFlow;
-
-fn study(config: Config) -> Study {
-    Study::new(
-        config,
-        default_engine_map(),
-        default_motor_map(),
-        DriveCycle::nedc(),
-    )
-    .unwrap()
-}
 
 fn run(s: &Study) -> StudyResult {
     s.run(|_| ControlFlow::Continue(())).unwrap()

@@ -1,21 +1,12 @@
 //! The co-design study end to end (issue 4's "what it must show"), on the default configuration.
 
-use hevco::config::Config;
-use hevco::study::{Study, StudyResult};
-use hevco::sweep::{best_feasible, sweep, GridRange};
-use hevco_sim::cycle::DriveCycle;
-use hevco_sim::maps::{default_engine_map, default_motor_map};
-use std::ops::ControlFlow;
+mod common;
 
-fn study(config: Config) -> Study {
-    Study::new(
-        config,
-        default_engine_map(),
-        default_motor_map(),
-        DriveCycle::nedc(),
-    )
-    .unwrap()
-}
+use common::study;
+use hevco::config::Config;
+use hevco::study::StudyResult;
+use hevco::sweep::{best_feasible, sweep, GridRange};
+use std::ops::ControlFlow;
 
 fn run(config: Config) -> StudyResult {
     study(config).run(|_| ControlFlow::Continue(())).unwrap()
